@@ -1,0 +1,540 @@
+//! Real polynomials and square polynomial matrices.
+//!
+//! Coefficients are stored in ascending order (`c[k]` multiplies `s^k`); the
+//! Python layer presents them highest power first, as numpy and python-control
+//! do. Determinants and adjugates are formed from sums of products only
+//! (Laplace expansion memoised over column subsets), so they are exact up to
+//! floating-point rounding for any size m.
+
+use crate::error::{CoreError, CoreResult};
+use num_complex::Complex64;
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// Largest matrix size accepted by [`PolyMatrix::det`] (2^m subsets are memoised).
+pub const MAX_DET_SIZE: usize = 16;
+
+/// A real polynomial, coefficients ascending.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Poly {
+    c: Vec<f64>,
+}
+
+impl Poly {
+    /// Polynomial from ascending coefficients (trailing zeros are kept until `trim`).
+    pub fn new(coeffs_ascending: Vec<f64>) -> Self {
+        if coeffs_ascending.is_empty() {
+            Poly { c: vec![0.0] }
+        } else {
+            Poly {
+                c: coeffs_ascending,
+            }
+        }
+    }
+    pub fn zero() -> Self {
+        Poly { c: vec![0.0] }
+    }
+    pub fn constant(a: f64) -> Self {
+        Poly { c: vec![a] }
+    }
+    /// `a0 + a1 s + a2 s^2`.
+    pub fn quadratic(a0: f64, a1: f64, a2: f64) -> Self {
+        Poly {
+            c: vec![a0, a1, a2],
+        }
+    }
+    /// Ascending coefficients.
+    pub fn coeffs(&self) -> &[f64] {
+        &self.c
+    }
+    /// Length of the stored coefficient vector (degree bound + 1).
+    pub fn len(&self) -> usize {
+        self.c.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+    /// Degree, ignoring exact zero leading coefficients; the zero polynomial has degree 0.
+    pub fn degree(&self) -> usize {
+        self.c.iter().rposition(|&x| x != 0.0).unwrap_or(0)
+    }
+    /// Coefficient of `s^k` (zero beyond the stored length).
+    pub fn coeff(&self, k: usize) -> f64 {
+        self.c.get(k).copied().unwrap_or(0.0)
+    }
+    /// Drop exact zero leading coefficients.
+    pub fn trim(mut self) -> Self {
+        let d = self.degree();
+        self.c.truncate(d + 1);
+        self
+    }
+    /// Keep the terms of power `<= degree` (the thesis's numerator reduction).
+    pub fn truncate(&self, degree: usize) -> Self {
+        let mut c = self.c.clone();
+        c.truncate(degree + 1);
+        Poly::new(c)
+    }
+    /// Pad with zeros to exactly `len` coefficients (never drops terms).
+    pub fn padded(&self, len: usize) -> Vec<f64> {
+        let mut c = self.c.clone();
+        if c.len() < len {
+            c.resize(len, 0.0);
+        }
+        c
+    }
+    pub fn scale(&self, a: f64) -> Self {
+        Poly {
+            c: self.c.iter().map(|x| x * a).collect(),
+        }
+    }
+    pub fn derivative(&self) -> Self {
+        if self.c.len() <= 1 {
+            return Poly::zero();
+        }
+        Poly {
+            c: self
+                .c
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(k, x)| k as f64 * x)
+                .collect(),
+        }
+    }
+    /// Horner evaluation at a real point.
+    pub fn eval(&self, s: f64) -> f64 {
+        self.c.iter().rev().fold(0.0, |acc, &x| acc * s + x)
+    }
+    /// Horner evaluation at a complex point.
+    pub fn eval_complex(&self, s: Complex64) -> Complex64 {
+        self.c
+            .iter()
+            .rev()
+            .fold(Complex64::new(0.0, 0.0), |acc, &x| acc * s + x)
+    }
+    pub fn is_finite(&self) -> bool {
+        self.c.iter().all(|x| x.is_finite())
+    }
+}
+
+impl Add for &Poly {
+    type Output = Poly;
+    fn add(self, o: &Poly) -> Poly {
+        let n = self.c.len().max(o.c.len());
+        Poly {
+            c: (0..n).map(|k| self.coeff(k) + o.coeff(k)).collect(),
+        }
+    }
+}
+
+impl Sub for &Poly {
+    type Output = Poly;
+    fn sub(self, o: &Poly) -> Poly {
+        let n = self.c.len().max(o.c.len());
+        Poly {
+            c: (0..n).map(|k| self.coeff(k) - o.coeff(k)).collect(),
+        }
+    }
+}
+
+impl Mul for &Poly {
+    type Output = Poly;
+    fn mul(self, o: &Poly) -> Poly {
+        let mut c = vec![0.0; self.c.len() + o.c.len() - 1];
+        for (i, a) in self.c.iter().enumerate() {
+            if *a == 0.0 {
+                continue;
+            }
+            for (j, b) in o.c.iter().enumerate() {
+                c[i + j] += a * b;
+            }
+        }
+        Poly { c }
+    }
+}
+
+impl Neg for &Poly {
+    type Output = Poly;
+    fn neg(self) -> Poly {
+        self.scale(-1.0)
+    }
+}
+
+/// A square m x m matrix of real polynomials, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolyMatrix {
+    m: usize,
+    e: Vec<Poly>,
+}
+
+impl PolyMatrix {
+    /// Build from row-major entries; `entries.len()` must be `m * m`.
+    pub fn new(m: usize, entries: Vec<Poly>) -> CoreResult<Self> {
+        if m == 0 {
+            return Err(CoreError::invalid(
+                "m",
+                "a polynomial matrix needs at least one row",
+            ));
+        }
+        if entries.len() != m * m {
+            return Err(CoreError::invalid(
+                "entries",
+                format!(
+                    "expected {} entries for a {m} x {m} matrix, got {}",
+                    m * m,
+                    entries.len()
+                ),
+            ));
+        }
+        Ok(PolyMatrix { m, e: entries })
+    }
+
+    /// `sum_k mats[k] s^k` for m x m row-major real matrices.
+    pub fn from_coefficient_matrices(m: usize, mats: &[&[f64]]) -> CoreResult<Self> {
+        for (k, a) in mats.iter().enumerate() {
+            if a.len() != m * m {
+                return Err(CoreError::invalid(
+                    "coefficient matrix",
+                    format!("matrix {k} has {} entries, expected {}", a.len(), m * m),
+                ));
+            }
+        }
+        let e = (0..m * m)
+            .map(|idx| Poly::new(mats.iter().map(|a| a[idx]).collect()))
+            .collect();
+        Ok(PolyMatrix { m, e })
+    }
+
+    pub fn size(&self) -> usize {
+        self.m
+    }
+    pub fn get(&self, i: usize, j: usize) -> &Poly {
+        &self.e[i * self.m + j]
+    }
+    pub fn entries(&self) -> &[Poly] {
+        &self.e
+    }
+    /// Largest stored coefficient length over all entries.
+    pub fn max_len(&self) -> usize {
+        self.e.iter().map(|p| p.len()).max().unwrap_or(1)
+    }
+    /// Largest degree over all entries.
+    pub fn degree(&self) -> usize {
+        self.e.iter().map(|p| p.degree()).max().unwrap_or(0)
+    }
+
+    pub fn add(&self, o: &PolyMatrix) -> CoreResult<PolyMatrix> {
+        self.same_size(o)?;
+        Ok(PolyMatrix {
+            m: self.m,
+            e: self.e.iter().zip(&o.e).map(|(a, b)| a + b).collect(),
+        })
+    }
+    pub fn sub(&self, o: &PolyMatrix) -> CoreResult<PolyMatrix> {
+        self.same_size(o)?;
+        Ok(PolyMatrix {
+            m: self.m,
+            e: self.e.iter().zip(&o.e).map(|(a, b)| a - b).collect(),
+        })
+    }
+    /// Matrix product of two polynomial matrices.
+    pub fn matmul(&self, o: &PolyMatrix) -> CoreResult<PolyMatrix> {
+        self.same_size(o)?;
+        let m = self.m;
+        let mut e = Vec::with_capacity(m * m);
+        for i in 0..m {
+            for j in 0..m {
+                let mut acc = Poly::zero();
+                for k in 0..m {
+                    acc = &acc + &(self.get(i, k) * o.get(k, j));
+                }
+                e.push(acc);
+            }
+        }
+        Ok(PolyMatrix { m, e })
+    }
+    /// Entry-wise derivative d/ds.
+    pub fn derivative(&self) -> PolyMatrix {
+        PolyMatrix {
+            m: self.m,
+            e: self.e.iter().map(|p| p.derivative()).collect(),
+        }
+    }
+    /// Entry-wise truncation to terms of power `<= degree`.
+    pub fn truncate(&self, degree: usize) -> PolyMatrix {
+        PolyMatrix {
+            m: self.m,
+            e: self.e.iter().map(|p| p.truncate(degree)).collect(),
+        }
+    }
+    pub fn scale(&self, a: f64) -> PolyMatrix {
+        PolyMatrix {
+            m: self.m,
+            e: self.e.iter().map(|p| p.scale(a)).collect(),
+        }
+    }
+    /// Evaluate at a complex point; row-major complex entries.
+    pub fn eval_complex(&self, s: Complex64) -> Vec<Complex64> {
+        self.e.iter().map(|p| p.eval_complex(s)).collect()
+    }
+
+    fn same_size(&self, o: &PolyMatrix) -> CoreResult<()> {
+        if self.m != o.m {
+            return Err(CoreError::invalid(
+                "matrix",
+                format!(
+                    "sizes differ: {} x {} and {} x {}",
+                    self.m, self.m, o.m, o.m
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Determinant of the submatrix with the given rows and columns (equal counts).
+    fn det_sub(&self, rows: &[usize], cols: &[usize]) -> Poly {
+        let k = rows.len();
+        if k == 0 {
+            return Poly::constant(1.0);
+        }
+        // memo[mask] = det of rows[0..popcount(mask)] x the columns selected by mask.
+        let mut memo: Vec<Option<Poly>> = vec![None; 1usize << k];
+        memo[0] = Some(Poly::constant(1.0));
+        for mask in 1usize..(1usize << k) {
+            let r = mask.count_ones() as usize - 1; // expand along row rows[r]
+            let mut acc = Poly::zero();
+            let mut pos = 0usize; // position of column within the selected set
+            for c in 0..k {
+                if mask & (1 << c) == 0 {
+                    continue;
+                }
+                let minor = memo[mask & !(1 << c)]
+                    .as_ref()
+                    .expect("subset computed earlier");
+                let term = self.get(rows[r], cols[c]) * minor;
+                // Laplace sign for entry (r, pos) of the k' x k' submatrix.
+                if (r + pos) % 2 == 0 {
+                    acc = &acc + &term;
+                } else {
+                    acc = &acc - &term;
+                }
+                pos += 1;
+            }
+            memo[mask] = Some(acc);
+        }
+        memo.pop().flatten().expect("full set computed")
+    }
+
+    /// Determinant polynomial.
+    pub fn det(&self) -> CoreResult<Poly> {
+        if self.m > MAX_DET_SIZE {
+            return Err(CoreError::invalid(
+                "matrix",
+                format!(
+                    "determinant supports sizes up to {MAX_DET_SIZE}, got {}",
+                    self.m
+                ),
+            ));
+        }
+        let idx: Vec<usize> = (0..self.m).collect();
+        Ok(self.det_sub(&idx, &idx))
+    }
+
+    /// Adjugate (classical adjoint): `adj(M) M = M adj(M) = det(M) I`.
+    pub fn adjugate(&self) -> CoreResult<PolyMatrix> {
+        let m = self.m;
+        if m > MAX_DET_SIZE {
+            return Err(CoreError::invalid(
+                "matrix",
+                format!("adjugate supports sizes up to {MAX_DET_SIZE}, got {m}"),
+            ));
+        }
+        if m == 1 {
+            return Ok(PolyMatrix {
+                m,
+                e: vec![Poly::constant(1.0)],
+            });
+        }
+        let mut e = vec![Poly::zero(); m * m];
+        for i in 0..m {
+            for j in 0..m {
+                let rows: Vec<usize> = (0..m).filter(|&r| r != i).collect();
+                let cols: Vec<usize> = (0..m).filter(|&c| c != j).collect();
+                let minor = self.det_sub(&rows, &cols);
+                let cof = if (i + j) % 2 == 0 { minor } else { -&minor };
+                e[j * m + i] = cof; // transpose of the cofactor matrix
+            }
+        }
+        Ok(PolyMatrix { m, e })
+    }
+}
+
+/// Evaluate a rows x cols matrix of numerators over a common denominator at
+/// complex points; output is point-major, row-major within a point. Points
+/// where the denominator vanishes are refused.
+pub fn eval_rational(
+    rows: usize,
+    cols: usize,
+    num: &[Poly],
+    den: &Poly,
+    s: &[Complex64],
+) -> CoreResult<Vec<Complex64>> {
+    if num.len() != rows * cols {
+        return Err(CoreError::invalid(
+            "numerator",
+            format!("expected {} entries, got {}", rows * cols, num.len()),
+        ));
+    }
+    let mut out = Vec::with_capacity(s.len() * rows * cols);
+    for &z in s {
+        let d = den.eval_complex(z);
+        if d.norm() == 0.0 {
+            return Err(CoreError::singular(
+                "denominator",
+                format!("it vanishes at s = {z} (a pole)"),
+            ));
+        }
+        for p in num {
+            out.push(p.eval_complex(z) / d);
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    fn random_matrix(m: usize, deg: usize, seed: u64) -> PolyMatrix {
+        let mut st = seed;
+        let e = (0..m * m)
+            .map(|_| Poly::new((0..=deg).map(|_| lcg(&mut st)).collect()))
+            .collect();
+        PolyMatrix::new(m, e).unwrap()
+    }
+
+    fn close(a: &Poly, b: &Poly, tol: f64) -> bool {
+        let n = a.len().max(b.len());
+        let scale = (0..n)
+            .map(|k| a.coeff(k).abs().max(b.coeff(k).abs()))
+            .fold(1.0, f64::max);
+        (0..n).all(|k| (a.coeff(k) - b.coeff(k)).abs() <= tol * scale)
+    }
+
+    #[test]
+    fn arithmetic_and_horner() {
+        let p = Poly::new(vec![1.0, 2.0, 3.0]); // 1 + 2s + 3s^2
+        let q = Poly::new(vec![-1.0, 1.0]); // -1 + s
+        assert_eq!((&p * &q).coeffs(), &[-1.0, -1.0, -1.0, 3.0]);
+        assert_eq!((&p + &q).coeffs(), &[0.0, 3.0, 3.0]);
+        assert_eq!((&p - &q).coeffs(), &[2.0, 1.0, 3.0]);
+        assert_eq!(p.derivative().coeffs(), &[2.0, 6.0]);
+        assert_eq!(p.eval(2.0), 17.0);
+        let z = p.eval_complex(Complex64::new(0.0, 1.0)); // 1 + 2i - 3
+        assert_eq!(z, Complex64::new(-2.0, 2.0));
+        assert_eq!(Poly::new(vec![1.0, 0.0, 0.0]).degree(), 0);
+        assert_eq!(p.truncate(1).coeffs(), &[1.0, 2.0]);
+    }
+
+    #[test]
+    fn det_1x1_and_2x2_closed_form() {
+        let a = random_matrix(1, 3, 1);
+        assert_eq!(a.det().unwrap(), a.get(0, 0).clone());
+        let b = random_matrix(2, 2, 2);
+        let want = &(b.get(0, 0) * b.get(1, 1)) - &(b.get(0, 1) * b.get(1, 0));
+        assert!(close(&b.det().unwrap(), &want, 1e-15));
+    }
+
+    #[test]
+    fn det_3x3_rule_of_sarrus() {
+        let a = random_matrix(3, 2, 3);
+        let g = |i, j| a.get(i, j);
+        let t1 = &(g(0, 0) * g(1, 1)) * g(2, 2);
+        let t2 = &(g(0, 1) * g(1, 2)) * g(2, 0);
+        let t3 = &(g(0, 2) * g(1, 0)) * g(2, 1);
+        let t4 = &(g(0, 2) * g(1, 1)) * g(2, 0);
+        let t5 = &(g(0, 0) * g(1, 2)) * g(2, 1);
+        let t6 = &(g(0, 1) * g(1, 0)) * g(2, 2);
+        let want = &(&(&(&(&t1 + &t2) + &t3) - &t4) - &t5) - &t6;
+        assert!(close(&a.det().unwrap(), &want, 1e-14));
+    }
+
+    #[test]
+    fn adjugate_identity_m1_to_m4() {
+        for m in 1..=4 {
+            let a = random_matrix(m, 2, 10 + m as u64);
+            let adj = a.adjugate().unwrap();
+            let det = a.det().unwrap();
+            for prod in [a.matmul(&adj).unwrap(), adj.matmul(&a).unwrap()] {
+                for i in 0..m {
+                    for j in 0..m {
+                        let want = if i == j { det.clone() } else { Poly::zero() };
+                        assert!(close(prod.get(i, j), &want, 1e-12), "m={m} ({i},{j})");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn det_matches_pointwise_determinant_m4() {
+        // det(M)(s0) equals the numeric determinant of M(s0) (Leibniz over 24 permutations).
+        let a = random_matrix(4, 2, 42);
+        let det = a.det().unwrap();
+        let s0 = 0.7;
+        let v: Vec<f64> = a.entries().iter().map(|p| p.eval(s0)).collect();
+        let mut total = 0.0;
+        let perms = permutations(4);
+        for p in perms {
+            let sign = perm_sign(&p);
+            total += sign * (0..4).map(|i| v[i * 4 + p[i]]).product::<f64>();
+        }
+        assert!((det.eval(s0) - total).abs() < 1e-12 * total.abs().max(1.0));
+    }
+
+    fn permutations(n: usize) -> Vec<Vec<usize>> {
+        if n == 1 {
+            return vec![vec![0]];
+        }
+        let mut out = Vec::new();
+        for p in permutations(n - 1) {
+            for pos in 0..n {
+                let mut q = p.clone();
+                q.insert(pos, n - 1);
+                out.push(q);
+            }
+        }
+        out
+    }
+
+    fn perm_sign(p: &[usize]) -> f64 {
+        let mut inv = 0;
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                if p[i] > p[j] {
+                    inv += 1;
+                }
+            }
+        }
+        if inv % 2 == 0 {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    #[test]
+    fn rejects_bad_sizes() {
+        assert!(PolyMatrix::new(2, vec![Poly::zero(); 3]).is_err());
+        assert!(PolyMatrix::new(0, vec![]).is_err());
+        let a = random_matrix(2, 1, 5);
+        let b = random_matrix(3, 1, 6);
+        assert!(a.matmul(&b).is_err());
+    }
+}

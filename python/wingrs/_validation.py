@@ -1,0 +1,148 @@
+"""Argument checking shared by the public functions.
+
+Every check raises :class:`wingrs.errors.InputError` (a ``ValueError``) that
+names the argument and says what would be valid.
+"""
+
+from __future__ import annotations
+
+import numbers
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+
+__all__ = [
+    "as_real_array",
+    "as_matrix",
+    "as_square",
+    "as_vector",
+    "as_speed",
+    "as_speeds",
+    "as_positive",
+    "as_int",
+    "check_kwargs",
+]
+
+
+def as_real_array(x: Any, name: str, ndim: int | None = None, allow_empty: bool = False) -> np.ndarray:
+    """Convert to a C-contiguous float64 array; refuse complex, non-numeric and non-finite data."""
+    try:
+        arr = np.asarray(x)
+    except Exception as exc:  # ragged lists and the like
+        raise InputError(f"`{name}` cannot be read as an array: {exc}") from None
+    if arr.dtype == object:
+        raise InputError(f"`{name}` must be numeric; got an object array (ragged or mixed entries?)")
+    if np.iscomplexobj(arr):
+        if np.any(np.imag(arr) != 0):
+            raise InputError(f"`{name}` must be real; got complex entries")
+        arr = np.real(arr)
+    if arr.dtype.kind not in "fiu":
+        raise InputError(f"`{name}` must be numeric; got dtype {arr.dtype}")
+    arr = np.ascontiguousarray(arr, dtype=np.float64)
+    if ndim is not None and arr.ndim != ndim:
+        raise InputError(f"`{name}` must be {ndim}-dimensional; got shape {arr.shape}")
+    if arr.size == 0 and not allow_empty:
+        raise InputError(f"`{name}` is empty; it needs at least one entry")
+    if not np.all(np.isfinite(arr)):
+        bad = np.argwhere(~np.isfinite(arr))[0]
+        raise InputError(
+            f"`{name}` has a non-finite entry {arr[tuple(bad)]} at index {tuple(int(i) for i in bad)}"
+        )
+    return arr
+
+
+def as_matrix(x: Any, name: str, shape: tuple[int, int] | None = None) -> np.ndarray:
+    """A finite 2-D float array, optionally of a given shape."""
+    arr = as_real_array(x, name, ndim=2)
+    if shape is not None and arr.shape != tuple(shape):
+        raise InputError(f"`{name}` must have shape {tuple(shape)}; got {arr.shape}")
+    return arr
+
+
+def as_square(x: Any, name: str, size: int | None = None) -> np.ndarray:
+    """A finite square float matrix, optionally of a given size."""
+    arr = as_real_array(x, name, ndim=2)
+    if arr.shape[0] != arr.shape[1]:
+        raise InputError(f"`{name}` must be square; got shape {arr.shape}")
+    if size is not None and arr.shape[0] != size:
+        raise InputError(f"`{name}` must be {size} x {size}; got {arr.shape[0]} x {arr.shape[1]}")
+    return arr
+
+
+def as_vector(x: Any, name: str, length: int | None = None) -> np.ndarray:
+    """A finite 1-D float array (scalars become length-1 arrays)."""
+    arr = as_real_array(np.atleast_1d(x) if np.ndim(x) == 0 else x, name, ndim=1)
+    if length is not None and arr.shape[0] != length:
+        raise InputError(f"`{name}` must have length {length}; got {arr.shape[0]}")
+    return arr
+
+
+def as_speed(v: Any, name: str = "v") -> float:
+    """A finite, non-negative air speed."""
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
+        try:
+            arr = np.asarray(v)
+        except Exception:
+            arr = None
+        if arr is None or arr.ndim != 0 or arr.dtype.kind not in "fiu":
+            raise InputError(f"`{name}` must be a real number; got {v!r}")
+        v = arr.item()
+    v = float(v)
+    if not np.isfinite(v):
+        raise InputError(f"`{name}` must be finite; got {v}")
+    if v < 0:
+        raise InputError(f"`{name}` must be >= 0 (air speed); got {v}")
+    return v
+
+
+def as_speeds(vs: Any, name: str = "velocities") -> np.ndarray:
+    """A non-empty 1-D array of finite, non-negative speeds."""
+    if isinstance(vs, numbers.Real):
+        vs = [vs]
+    if isinstance(vs, Iterable) and not isinstance(vs, np.ndarray):
+        vs = list(vs)
+    arr = as_real_array(vs, name, ndim=1)
+    if np.any(arr < 0):
+        raise InputError(f"`{name}` must all be >= 0; got {arr[arr < 0][0]}")
+    return arr
+
+
+def as_positive(x: Any, name: str, allow_zero: bool = False) -> float:
+    """A finite real number > 0 (or >= 0)."""
+    if isinstance(x, bool):
+        raise InputError(f"`{name}` must be a number; got {x!r}")
+    try:
+        val = float(x)
+    except (TypeError, ValueError):
+        raise InputError(f"`{name}` must be a number; got {x!r}") from None
+    if not np.isfinite(val):
+        raise InputError(f"`{name}` must be finite; got {val}")
+    if val < 0 or (val == 0 and not allow_zero):
+        raise InputError(f"`{name}` must be {'>= 0' if allow_zero else '> 0'}; got {val}")
+    return val
+
+
+def as_int(x: Any, name: str, minimum: int | None = None, maximum: int | None = None) -> int:
+    """An integer within bounds (bools and non-integral floats refused)."""
+    if isinstance(x, bool):
+        raise InputError(f"`{name}` must be an integer; got {x!r}")
+    if isinstance(x, numbers.Integral):
+        val = int(x)
+    elif isinstance(x, numbers.Real) and float(x).is_integer():
+        val = int(x)
+    else:
+        raise InputError(f"`{name}` must be an integer; got {x!r}")
+    if minimum is not None and val < minimum:
+        raise InputError(f"`{name}` must be >= {minimum}; got {val}")
+    if maximum is not None and val > maximum:
+        raise InputError(f"`{name}` must be <= {maximum}; got {val}")
+    return val
+
+
+def check_kwargs(func_name: str, kwargs: dict[str, Any]) -> None:
+    """Refuse unknown keyword arguments, as python-control does."""
+    if kwargs:
+        raise TypeError(f"{func_name}() got unexpected keyword argument(s): {', '.join(sorted(kwargs))}")

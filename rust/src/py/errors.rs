@@ -1,0 +1,50 @@
+//! CoreError -> Python exception classes defined in `wingrs.errors`.
+
+use crate::error::CoreError;
+use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::import_exception;
+use pyo3::prelude::*;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+import_exception!(wingrs.errors, InputError);
+import_exception!(wingrs.errors, SingularMatrixError);
+import_exception!(wingrs.errors, StepSizeError);
+import_exception!(wingrs.errors, MemoryLimitError);
+import_exception!(wingrs.errors, ConvergenceError);
+import_exception!(wingrs.errors, InternalError);
+
+impl From<CoreError> for PyErr {
+    fn from(e: CoreError) -> PyErr {
+        let msg = e.to_string();
+        match e {
+            CoreError::InvalidInput { .. } => InputError::new_err(msg),
+            CoreError::Singular { .. } => SingularMatrixError::new_err(msg),
+            CoreError::StepSize { .. } => StepSizeError::new_err(msg),
+            CoreError::Memory { .. } => MemoryLimitError::new_err(msg),
+            CoreError::NoConvergence { .. } => ConvergenceError::new_err(msg),
+            CoreError::Interrupted => PyKeyboardInterrupt::new_err("wingrs batch interrupted"),
+            CoreError::Internal { .. } => InternalError::new_err(msg),
+        }
+    }
+}
+
+/// Text of a caught panic payload.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_string()
+    }
+}
+
+/// Run core code, turning a panic into `CoreError::Internal` instead of unwinding into Python.
+pub fn guarded<T>(f: impl FnOnce() -> Result<T, CoreError>) -> Result<T, CoreError> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => Err(CoreError::Internal {
+            msg: format!("panic in the wingrs core: {}", panic_message(&*payload)),
+        }),
+    }
+}

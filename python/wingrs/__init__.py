@@ -6,6 +6,17 @@ The numerics run in a Rust core (``wingrs._core``); this package is the public A
 from __future__ import annotations
 
 from ._core import __version__
+from .closedloop import (
+    ClosedLoop,
+    Compensator,
+    StaticController,
+    close_loop,
+    conventional,
+    dual_loop,
+    inner_loop,
+    multi_loop,
+    open_loop,
+)
 from .errors import (
     ConvergenceError,
     DesignError,
@@ -21,6 +32,21 @@ from .errors import (
 from .lti import StateSpace, TransferMatrix, damping
 from .model import OpenLoopAnalysis, PoleSweep, StabilityBoundary, WingModel
 from .poly import PolyMatrix
+from .simulate import (
+    NoiseStream,
+    Step,
+    StepResponse,
+    SummaryResult,
+    TrajectoryResult,
+    WhiteNoise,
+    engine_info,
+    generate_noise,
+    simulate,
+    simulate_summary,
+    step_map,
+    step_response,
+    time_grid,
+)
 
 __all__ = [
     "__version__",
@@ -32,6 +58,28 @@ __all__ = [
     "StateSpace",
     "PolyMatrix",
     "damping",
+    "Compensator",
+    "StaticController",
+    "ClosedLoop",
+    "close_loop",
+    "open_loop",
+    "inner_loop",
+    "dual_loop",
+    "conventional",
+    "multi_loop",
+    "Step",
+    "WhiteNoise",
+    "StepResponse",
+    "SummaryResult",
+    "TrajectoryResult",
+    "NoiseStream",
+    "simulate",
+    "simulate_summary",
+    "step_response",
+    "generate_noise",
+    "step_map",
+    "time_grid",
+    "engine_info",
     "WingrsError",
     "InputError",
     "SingularMatrixError",

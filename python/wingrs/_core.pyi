@@ -1,19 +1,26 @@
 """Typed surface of the private Rust extension ``wingrs._core``."""
 
-from typing import TypeAlias, final
+from collections.abc import Callable
+from typing import Any, TypeAlias, final
 
 import numpy as np
 import numpy.typing as npt
 
 __all__ = [
     "CoreWingModel",
+    "NoiseStream",
     "__version__",
     "_debug_panic",
+    "engine_info",
     "eval_rational_matrix",
+    "generate_noise",
     "poly_adjugate",
     "poly_derivative",
     "poly_det",
     "poly_matmul",
+    "simulate_summary",
+    "simulate_trajectories",
+    "step_map",
 ]
 
 __version__: str
@@ -46,3 +53,40 @@ def poly_adjugate(p: _F64) -> _F64: ...
 def poly_matmul(p: _F64, q: _F64) -> _F64: ...
 def poly_derivative(p: _F64) -> _F64: ...
 def _debug_panic(message: str) -> None: ...
+
+@final
+class NoiseStream:
+    def __new__(cls, runs: int, std: _F64, hold: int, seed: int, first_run: int) -> NoiseStream: ...
+    def take(self, count: int) -> _F64: ...
+    @property
+    def position(self) -> int: ...
+
+def simulate_summary(
+    a: _F64,
+    b: _F64,
+    c: _F64,
+    d: _F64,
+    args: dict[str, Any],
+    *,
+    energy: list[int],
+    stats: list[int],
+    rule: str,
+    progress: Callable[[int, int], object] | None,
+) -> dict[str, _F64]: ...
+def simulate_trajectories(
+    a: _F64,
+    b: _F64,
+    c: _F64,
+    d: _F64,
+    args: dict[str, Any],
+    *,
+    channels: list[int],
+    decimate: int,
+    max_bytes: int,
+    progress: Callable[[int, int], object] | None,
+) -> tuple[_F64, _F64]: ...
+def step_map(a: _F64, b: _F64, dt: float, method: str) -> tuple[_F64, _F64]: ...
+def generate_noise(
+    runs: int, n_points: int, std: _F64, hold: int, seed: int, first_run: int
+) -> _F64: ...
+def engine_info() -> dict[str, Any]: ...

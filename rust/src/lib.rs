@@ -8,6 +8,7 @@ pub mod error;
 pub mod linalg;
 pub mod model;
 pub mod poly;
+pub mod sim;
 
 #[cfg(feature = "python")]
 mod py;

@@ -312,7 +312,7 @@ impl PolyMatrix {
                     .expect("subset computed earlier");
                 let term = self.get(rows[r], cols[c]) * minor;
                 // Laplace sign for entry (r, pos) of the k' x k' submatrix.
-                if (r + pos) % 2 == 0 {
+                if (r + pos).is_multiple_of(2) {
                     acc = &acc + &term;
                 } else {
                     acc = &acc - &term;
@@ -360,7 +360,11 @@ impl PolyMatrix {
                 let rows: Vec<usize> = (0..m).filter(|&r| r != i).collect();
                 let cols: Vec<usize> = (0..m).filter(|&c| c != j).collect();
                 let minor = self.det_sub(&rows, &cols);
-                let cof = if (i + j) % 2 == 0 { minor } else { -&minor };
+                let cof = if (i + j).is_multiple_of(2) {
+                    minor
+                } else {
+                    -&minor
+                };
                 e[j * m + i] = cof; // transpose of the cofactor matrix
             }
         }
@@ -514,7 +518,7 @@ mod tests {
     }
 
     fn perm_sign(p: &[usize]) -> f64 {
-        let mut inv = 0;
+        let mut inv = 0usize;
         for i in 0..p.len() {
             for j in i + 1..p.len() {
                 if p[i] > p[j] {
@@ -522,7 +526,7 @@ mod tests {
                 }
             }
         }
-        if inv % 2 == 0 {
+        if inv.is_multiple_of(2) {
             1.0
         } else {
             -1.0

@@ -3,6 +3,7 @@
 mod convert;
 mod errors;
 mod model;
+mod sim;
 
 use pyo3::prelude::*;
 
@@ -15,5 +16,11 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::poly_matmul, m)?)?;
     m.add_function(wrap_pyfunction!(model::poly_derivative, m)?)?;
     m.add_function(wrap_pyfunction!(model::_debug_panic, m)?)?;
+    m.add_class::<sim::NoiseStream>()?;
+    m.add_function(wrap_pyfunction!(sim::simulate_summary, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::simulate_trajectories, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::step_map, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::generate_noise, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::engine_info, m)?)?;
     Ok(())
 }

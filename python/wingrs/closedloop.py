@@ -1,0 +1,383 @@
+"""Closed loops of a wing plant and static (constant-gain) controllers.
+
+Every controller here is a constant law ``u = Kr r - Ky y`` on the measured
+deflections ``y``; the builders below give the thesis's structures:
+
+* :func:`open_loop` -- ``u = r``;
+* :func:`inner_loop` -- ``u = k (rbar - h y)`` (figure 4.1);
+* :func:`dual_loop` -- ``u = k (rbar - h y) + P (r - F y)`` (equation 4.1, figure 4.2);
+* :func:`conventional` -- ``u = K (r - H y)`` (equation 4.4, figure 4.3);
+* :func:`multi_loop` -- ``u = Kp diag(k_i) (kr r - y)`` (the Nyquist-array loop, figure 6.3).
+
+An optional series compensator ``C(s)`` sits on every actuator channel,
+``f = C(s) u``, as its own states (no pole-zero cancellation is assumed).
+Disturbances enter at the outputs, ``y = G f + delta`` (chapter 4, figures
+8.1), or as forces, ``M q = f + delta`` (equation 3.2).
+
+The closed loop's inputs are the references and ``delta[i]``; its outputs are
+``y[i]`` (deflections), ``u[i]`` (controller outputs), ``f[i]`` (actuator
+forces) and any extra linear combinations of ``y`` requested.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ._validation import as_matrix, as_real_array, as_vector
+from .errors import DesignError, InputError
+from .lti import StateSpace
+from .poly import trim_leading
+
+__all__ = [
+    "Compensator",
+    "StaticController",
+    "ClosedLoop",
+    "open_loop",
+    "inner_loop",
+    "dual_loop",
+    "conventional",
+    "multi_loop",
+    "close_loop",
+]
+
+
+@dataclass(frozen=True)
+class Compensator:
+    """A proper SISO transfer function ``C(s) = num(s) / den(s)`` applied to every actuator channel.
+
+    Parameters
+    ----------
+    num, den : array_like
+        Coefficients, highest power first; ``deg num <= deg den``.
+    """
+
+    num: np.ndarray
+    den: np.ndarray
+
+    def __post_init__(self) -> None:
+        num = trim_leading(as_real_array(self.num, "num", ndim=1))
+        den = trim_leading(as_real_array(self.den, "den", ndim=1))
+        if np.all(den == 0):
+            raise InputError("compensator denominator is zero")
+        if num.size > den.size:
+            raise InputError("compensator must be proper (deg num <= deg den)")
+        object.__setattr__(self, "num", num)
+        object.__setattr__(self, "den", den)
+
+    @property
+    def order(self) -> int:
+        """Number of states of one channel."""
+        return int(self.den.size - 1)
+
+    def __call__(self, s: Any) -> Any:
+        """Evaluate ``C(s)``."""
+        s = np.asarray(s, dtype=complex)
+        return np.polyval(self.num, s) / np.polyval(self.den, s)
+
+    def state_space(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Controllable canonical realisation (A, B, C, D) of one channel."""
+        a = self.den / self.den[0]
+        b = np.concatenate([np.zeros(self.den.size - self.num.size), self.num]) / self.den[0]
+        n = self.order
+        D = np.array([[b[0]]])
+        if n == 0:
+            return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), D
+        A = np.zeros((n, n))
+        A[0, :] = -a[1:]
+        A[1:, :-1] = np.eye(n - 1)
+        B = np.zeros((n, 1))
+        B[0, 0] = 1.0
+        C = (b[1:] - b[0] * a[1:]).reshape(1, n)
+        return A, B, C, D
+
+    def poles(self) -> np.ndarray:
+        """Roots of the denominator."""
+        return np.roots(self.den)
+
+    def zeros(self) -> np.ndarray:
+        """Roots of the numerator."""
+        return np.roots(self.num) if self.num.size > 1 else np.zeros(0, dtype=complex)
+
+
+@dataclass(frozen=True)
+class StaticController:
+    """A constant control law ``u = Kr r - Ky y``.
+
+    Attributes
+    ----------
+    Kr : ndarray, (m, n_ref)
+        Gain from the references to ``u``.
+    Ky : ndarray, (m, m)
+        Feedback gain on the deflections.
+    references : list of str
+        Names of the reference inputs.
+    structure : str
+        Which structure built it (for reports).
+    params : dict
+        The gains it was built from.
+    """
+
+    Kr: np.ndarray
+    Ky: np.ndarray
+    references: list[str]
+    structure: str = "static"
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+
+def _gain(x: Any, name: str, shape: tuple[int, int] | None = None) -> np.ndarray:
+    return as_matrix(x, name, shape)
+
+
+def open_loop(m: int = 2) -> StaticController:
+    """``u = r``: no feedback.
+
+    Parameters
+    ----------
+    m : int, optional
+        Number of actuator channels.
+
+    Returns
+    -------
+    StaticController
+    """
+    return StaticController(np.eye(m), np.zeros((m, m)), [f"r[{i}]" for i in range(m)], "open loop", {})
+
+
+def inner_loop(k: Any, h: Any) -> StaticController:
+    """The inner loop ``u = k (rbar - h y)`` (figure 4.1).
+
+    Parameters
+    ----------
+    k : array_like, (m,)
+        Input direction, ``k = [1, n]`` in the thesis.
+    h : array_like, (m,)
+        Feedback row.
+
+    Returns
+    -------
+    StaticController
+        Reference ``rbar`` (scalar).
+    """
+    kv = as_vector(k, "k")
+    hv = as_vector(h, "h", length=kv.size)
+    return StaticController(kv.reshape(-1, 1), np.outer(kv, hv), ["rbar"], "inner loop",
+                            {"k": kv, "h": hv})
+
+
+def dual_loop(k: Any, h: Any, P: Any, F: Any, rbar: bool = False) -> StaticController:
+    """The dual loop ``u = k (rbar - h y) + P (r - F y)`` (equation 4.1, figure 4.2).
+
+    Parameters
+    ----------
+    k, h : array_like, (m,)
+        Inner-loop gains.
+    P : array_like, (m, m)
+        Outer-loop forward gain.
+    F : array_like, (m, m) or scalar
+        Outer-loop feedback gain (``f I`` for a scalar).
+    rbar : bool, optional
+        Also expose the inner-loop reference ``rbar`` as an input (it is 0 in the thesis).
+
+    Returns
+    -------
+    StaticController
+        References ``r[i]`` (and ``rbar``).
+    """
+    kv = as_vector(k, "k")
+    m = kv.size
+    hv = as_vector(h, "h", length=m)
+    Pm = _gain(P, "P", (m, m))
+    Fm = float(F) * np.eye(m) if np.ndim(F) == 0 else _gain(F, "F", (m, m))
+    Kr = np.hstack([Pm, kv.reshape(-1, 1)]) if rbar else Pm
+    refs = [f"r[{i}]" for i in range(m)] + (["rbar"] if rbar else [])
+    return StaticController(Kr, np.outer(kv, hv) + Pm @ Fm, refs, "dual loop",
+                            {"k": kv, "h": hv, "P": Pm, "F": Fm})
+
+
+def conventional(K: Any, H: Any) -> StaticController:
+    """The conventional structure ``u = K (r - H y)`` (equation 4.4, figure 4.3).
+
+    Parameters
+    ----------
+    K : array_like, (m, m)
+        Forward (pre-compensator) gain.
+    H : array_like, (m, m)
+        Feedback gain.
+
+    Returns
+    -------
+    StaticController
+    """
+    Km = _gain(K, "K")
+    m = Km.shape[0]
+    Hm = _gain(H, "H", (m, m))
+    return StaticController(Km, Km @ Hm, [f"r[{i}]" for i in range(m)], "conventional", {"K": Km, "H": Hm})
+
+
+def multi_loop(Kp: Any, k: Any, kr: float | Any = 1.0) -> StaticController:
+    """The precompensated multi-loop ``u = Kp diag(k_i) (kr r - y)`` (figure 6.3).
+
+    Parameters
+    ----------
+    Kp : array_like, (m, m)
+        Precompensator (``G(0)^-1`` in the thesis).
+    k : array_like, (m,)
+        Loop gains ``k_i``.
+    kr : float or array_like (m,), optional
+        Reference prefilter gain(s).
+
+    Returns
+    -------
+    StaticController
+    """
+    Km = _gain(Kp, "Kp")
+    m = Km.shape[0]
+    kv = as_vector(k, "k", length=m)
+    krv = np.full(m, float(kr)) if np.ndim(kr) == 0 else as_vector(kr, "kr", length=m)
+    Kd = Km @ np.diag(kv)
+    return StaticController(Kd @ np.diag(krv), Kd, [f"r[{i}]" for i in range(m)], "multi-loop",
+                            {"Kp": Km, "k": kv, "kr": krv})
+
+
+@dataclass(frozen=True)
+class ClosedLoop:
+    """A plant, a static controller and an optional compensator, closed.
+
+    Attributes
+    ----------
+    system : StateSpace
+        The closed loop: inputs references + ``delta[i]``; outputs ``y``, ``u``,
+        ``f`` and extras. States: plant states, then compensator states.
+    plant : StateSpace
+        The open-loop plant (inputs forces, outputs deflections).
+    controller : StaticController
+        The control law.
+    compensator : Compensator or None
+        Series compensator on every channel.
+    disturbance : str
+        ``"output"`` or ``"force"``.
+    """
+
+    system: StateSpace
+    plant: StateSpace
+    controller: StaticController
+    compensator: Compensator | None
+    disturbance: str
+
+    def poles(self) -> np.ndarray:
+        """Closed-loop eigenvalues."""
+        return self.system.poles()
+
+    def is_stable(self) -> bool:
+        """All closed-loop poles in the open left half plane."""
+        return self.system.is_stable()
+
+    def dcgain(self, outputs: Sequence[str] | None = None, inputs: Sequence[str] | None = None) -> np.ndarray:
+        """Steady-state gain between chosen inputs and outputs (default: y from references)."""
+        G = self.system.dcgain()
+        outs = [self.system.output_index(o) for o in (outputs or self.y_labels)]
+        ins = [self.system.input_index(i) for i in (inputs or self.controller.references)]
+        return G[np.ix_(outs, ins)]
+
+    @property
+    def y_labels(self) -> list[str]:
+        """Names of the deflection outputs."""
+        return [o for o in self.system.outputs if o.startswith("y[")]
+
+    @property
+    def u_labels(self) -> list[str]:
+        """Names of the controller outputs."""
+        return [o for o in self.system.outputs if o.startswith("u[")]
+
+    @property
+    def delta_labels(self) -> list[str]:
+        """Names of the disturbance inputs."""
+        return [i for i in self.system.inputs if i.startswith("delta[")]
+
+    def to_control(self) -> Any:
+        """The closed loop as a python-control ``StateSpace``."""
+        return self.system.to_control()
+
+
+def close_loop(plant: StateSpace, controller: StaticController, *, compensator: Compensator | None = None,
+               disturbance: str = "output", extra_outputs: Mapping[str, Any] | None = None) -> ClosedLoop:
+    """Close a plant with a static controller (and a series compensator).
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Plant from forces ``f`` to deflections ``y`` (m inputs, m outputs), e.g.
+        :meth:`wingrs.WingModel.state_space` (full or reduced, any speed).
+    controller : StaticController
+        ``u = Kr r - Ky y``.
+    compensator : Compensator, optional
+        ``f = C(s) u`` on every channel.
+    disturbance : {"output", "force"}, optional
+        ``y = G f + delta`` or ``M q = f + delta``.
+    extra_outputs : mapping of str to array_like (m,), optional
+        Extra outputs ``name = row @ y`` (e.g. weighted deflections).
+
+    Returns
+    -------
+    ClosedLoop
+
+    Raises
+    ------
+    DesignError
+        If the loop is algebraically ill-posed (``I + Dp Dc Ky`` singular).
+    """
+    if not isinstance(plant, StateSpace):
+        raise InputError(f"`plant` must be a wingrs.StateSpace; got {type(plant).__name__}")
+    if not isinstance(controller, StaticController):
+        raise InputError(f"`controller` must be a StaticController; got {type(controller).__name__}")
+    if disturbance not in ("output", "force"):
+        raise InputError(f"`disturbance` must be 'output' or 'force'; got {disturbance!r}")
+    m = plant.ninputs
+    if plant.noutputs != m:
+        raise InputError(f"the plant must be square (m inputs, m outputs); got {plant.noutputs} x {m}")
+    Kr, Ky = controller.Kr, controller.Ky
+    if Kr.shape[0] != m or Ky.shape != (m, m):
+        raise InputError(f"controller gains do not fit an {m}-channel plant: Kr {Kr.shape}, Ky {Ky.shape}")
+    Ap, Bp, Cp, Dp = plant.A, plant.B, plant.C, plant.D
+    npl = Ap.shape[0]
+    if compensator is not None:
+        a, b, c, d = compensator.state_space()
+        Ac, Bc, Cc, Dc = (np.kron(np.eye(m), a), np.kron(np.eye(m), b), np.kron(np.eye(m), c),
+                          float(d[0, 0]) * np.eye(m))
+    else:
+        Ac, Bc, Cc, Dc = np.zeros((0, 0)), np.zeros((0, m)), np.zeros((m, 0)), np.eye(m)
+    nc = Ac.shape[0]
+    n = npl + nc
+    Ef = np.eye(m) if disturbance == "force" else np.zeros((m, m))
+    Eo = np.eye(m) - Ef
+    Lmat = np.eye(m) + Dp @ Dc @ Ky
+    if np.linalg.cond(Lmat) > 1e12:
+        raise DesignError("the loop is algebraically ill-posed: I + Dp Dc Ky is singular")
+    L = np.linalg.inv(Lmat)
+    Px = np.hstack([np.eye(npl), np.zeros((npl, nc))])
+    Xc = np.hstack([np.zeros((nc, npl)), np.eye(nc)])
+    Yx = L @ (Cp @ Px + Dp @ Cc @ Xc)
+    Yr = L @ (Dp @ Dc @ Kr)
+    Yd = L @ (Dp @ Ef + Eo)
+    Ux, Ur, Ud = -Ky @ Yx, Kr - Ky @ Yr, -Ky @ Yd
+    Fx, Fr, Fd = Cc @ Xc + Dc @ Ux, Dc @ Ur, Dc @ Ud
+    A = np.vstack([Ap @ Px + Bp @ Fx, Ac @ Xc + Bc @ Ux])
+    B = np.vstack([np.hstack([Bp @ Fr, Bp @ (Fd + Ef)]), np.hstack([Bc @ Ur, Bc @ Ud])])
+    rows_C = [Yx, Ux, Fx]
+    rows_D = [np.hstack([Yr, Yd]), np.hstack([Ur, Ud]), np.hstack([Fr, Fd])]
+    outputs = [f"y[{i}]" for i in range(m)] + [f"u[{i}]" for i in range(m)] + [f"f[{i}]" for i in range(m)]
+    for name, row in (extra_outputs or {}).items():
+        r = as_vector(row, f"extra_outputs[{name!r}]", length=m).reshape(1, m)
+        rows_C.append(r @ Yx)
+        rows_D.append(r @ np.hstack([Yr, Yd]))
+        outputs.append(name)
+    C = np.vstack(rows_C)
+    D = np.vstack(rows_D)
+    inputs = list(controller.references) + [f"delta[{i}]" for i in range(m)]
+    states = list(plant.states) + [f"c{i}[{k}]" for i in range(m) for k in range(nc // m if m else 0)]
+    sysm = StateSpace(A, B, C, D, inputs=inputs, outputs=outputs, states=states[:n])
+    return ClosedLoop(sysm, plant, controller, compensator, disturbance)

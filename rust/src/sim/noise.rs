@@ -1,0 +1,200 @@
+//! Reproducible random disturbances.
+//!
+//! Run `i` of a batch draws from its own stream of the seed: a ChaCha8
+//! generator seeded with `seed` and set to stream `i` (the global run index,
+//! so splitting a batch into calls with `first_run` gives the same runs).
+//! Gaussian values come from the ziggurat sampler of `rand_distr`; each
+//! channel with a non-zero standard deviation draws one value per hold
+//! interval, in channel order.
+
+use crate::error::{CoreError, CoreResult};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+/// Held Gaussian white noise: `std[c]` per input channel, a new value every `hold` steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoiseSpec {
+    pub std: Vec<f64>,
+    pub hold: usize,
+}
+
+impl NoiseSpec {
+    pub fn validate(&self, p: usize) -> CoreResult<()> {
+        if self.std.len() != p {
+            return Err(CoreError::invalid(
+                "noise std",
+                format!("needs one entry per input ({p}), got {}", self.std.len()),
+            ));
+        }
+        if let Some(bad) = self.std.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+            return Err(CoreError::invalid(
+                "noise std",
+                format!("must be finite and >= 0, got {bad}"),
+            ));
+        }
+        if self.hold == 0 {
+            return Err(CoreError::invalid(
+                "hold",
+                "must be a whole number of steps >= 1",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Channels that draw values.
+    pub fn active(&self) -> Vec<(usize, f64)> {
+        self.std
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| **s > 0.0)
+            .map(|(c, s)| (c, *s))
+            .collect()
+    }
+}
+
+/// The noise source of one run.
+pub struct RunNoise {
+    rng: ChaCha8Rng,
+    active: Vec<(usize, f64)>,
+    hold: usize,
+    /// Current held values, one per active channel.
+    held: Vec<f64>,
+    /// Steps left before the next draw.
+    countdown: usize,
+}
+
+impl RunNoise {
+    pub fn new(spec: &NoiseSpec, seed: u64, run: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(run);
+        let active = spec.active();
+        let held = vec![0.0; active.len()];
+        RunNoise {
+            rng,
+            active,
+            hold: spec.hold,
+            held,
+            countdown: 0,
+        }
+    }
+
+    /// Move to the next step (the first call is step 0): new values are
+    /// drawn at the start of each hold interval.
+    #[inline]
+    pub fn advance(&mut self) {
+        if self.countdown == 0 {
+            for (h, (_, s)) in self.held.iter_mut().zip(&self.active) {
+                let z: f64 = StandardNormal.sample(&mut self.rng);
+                *h = s * z;
+            }
+            self.countdown = self.hold;
+        }
+        self.countdown -= 1;
+    }
+
+    /// Move to the next step and add its noise to `w`.
+    #[inline]
+    pub fn add_next(&mut self, w: &mut [f64]) {
+        self.advance();
+        for (h, (c, _)) in self.held.iter().zip(&self.active) {
+            w[*c] += *h;
+        }
+    }
+
+    /// The values currently held, one per active channel.
+    pub fn held(&self) -> &[f64] {
+        &self.held
+    }
+
+    /// Active channels and their standard deviations.
+    pub fn active(&self) -> &[(usize, f64)] {
+        &self.active
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_seed_and_stream_same_values() {
+        let spec = NoiseSpec {
+            std: vec![1.0, 0.0, 2.0],
+            hold: 3,
+        };
+        let mut a = RunNoise::new(&spec, 7, 5);
+        let mut b = RunNoise::new(&spec, 7, 5);
+        let mut c = RunNoise::new(&spec, 7, 6);
+        let (mut wa, mut wb, mut wc) = (vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]);
+        let mut differs = false;
+        for _ in 0..30 {
+            wa.fill(0.0);
+            wb.fill(0.0);
+            wc.fill(0.0);
+            a.add_next(&mut wa);
+            b.add_next(&mut wb);
+            c.add_next(&mut wc);
+            assert_eq!(wa, wb);
+            assert_eq!(wa[1], 0.0);
+            differs |= wa != wc;
+        }
+        assert!(differs);
+    }
+
+    #[test]
+    fn held_for_hold_steps() {
+        let spec = NoiseSpec {
+            std: vec![1.0],
+            hold: 4,
+        };
+        let mut a = RunNoise::new(&spec, 1, 0);
+        let mut vals = vec![];
+        for _ in 0..12 {
+            let mut w = vec![0.0];
+            a.add_next(&mut w);
+            vals.push(w[0]);
+        }
+        for blk in 0..3 {
+            for j in 1..4 {
+                assert_eq!(vals[blk * 4], vals[blk * 4 + j]);
+            }
+        }
+        assert_ne!(vals[0], vals[4]);
+    }
+
+    #[test]
+    fn moments_of_standard_normal() {
+        let spec = NoiseSpec {
+            std: vec![2.0],
+            hold: 1,
+        };
+        let mut a = RunNoise::new(&spec, 123, 0);
+        let n = 200_000;
+        let (mut s, mut s2) = (0.0, 0.0);
+        for _ in 0..n {
+            let mut w = vec![0.0];
+            a.add_next(&mut w);
+            s += w[0];
+            s2 += w[0] * w[0];
+        }
+        let mean = s / n as f64;
+        let var = s2 / n as f64 - mean * mean;
+        // mean ~ N(0, 4/n): 5 sigma = 0.022; variance 4 with sd 4*sqrt(2/n) = 0.0127
+        assert!(mean.abs() < 0.023, "mean {mean}");
+        assert!((var - 4.0).abs() < 0.07, "var {var}");
+        assert!(spec.validate(1).is_ok());
+        assert!(NoiseSpec {
+            std: vec![-1.0],
+            hold: 1
+        }
+        .validate(1)
+        .is_err());
+        assert!(NoiseSpec {
+            std: vec![1.0],
+            hold: 0
+        }
+        .validate(1)
+        .is_err());
+    }
+}

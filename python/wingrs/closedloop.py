@@ -177,8 +177,8 @@ def dual_loop(k: Any, h: Any, P: Any, F: Any, rbar: bool = False) -> StaticContr
         Inner-loop gains.
     P : array_like, (m, m)
         Outer-loop forward gain.
-    F : array_like, (m, m) or scalar
-        Outer-loop feedback gain (``f I`` for a scalar).
+    F : float, array_like (m,) or (m, m)
+        Outer-loop feedback gain (``f I`` for a scalar, ``diag(F)`` for a vector).
     rbar : bool, optional
         Also expose the inner-loop reference ``rbar`` as an input (it is 0 in the thesis).
 
@@ -191,7 +191,12 @@ def dual_loop(k: Any, h: Any, P: Any, F: Any, rbar: bool = False) -> StaticContr
     m = kv.size
     hv = as_vector(h, "h", length=m)
     Pm = _gain(P, "P", (m, m))
-    Fm = float(F) * np.eye(m) if np.ndim(F) == 0 else _gain(F, "F", (m, m))
+    if np.ndim(F) == 0:
+        Fm = float(F) * np.eye(m)
+    elif np.ndim(F) == 1:
+        Fm = np.diag(as_vector(F, "F", length=m))
+    else:
+        Fm = _gain(F, "F", (m, m))
     Kr = np.hstack([Pm, kv.reshape(-1, 1)]) if rbar else Pm
     refs = [f"r[{i}]" for i in range(m)] + (["rbar"] if rbar else [])
     return StaticController(Kr, np.outer(kv, hv) + Pm @ Fm, refs, "dual loop",

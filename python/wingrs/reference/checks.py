@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..model import WingModel
 from .thesis import ERRATUM, NOT_REPRODUCIBLE, PRINTED, REPRODUCED, PrintedValue
 
@@ -64,6 +66,156 @@ def _chapter3(model: WingModel) -> dict[str, float]:
                 for p in range(2):
                     out[f"table2/v={v}/num{i + 1}{j + 1}/s^{p}"] = float(n[i, j, 1 - p])
     return out
+
+
+#: Section 4.2 choices: zero at -0.1, root-locus gain 1.0969e4 / 0.057587 (relative to Delta_0).
+CH4_X = 0.1
+CH4_B0 = 1.0969e4 / 0.057587
+#: Section 5.1 choices: zero at -6, b0 = 1 (monic compensated Delta), Ss, f = 0.55, printed n.
+CH5_X = 6.0
+CH5_B0 = 1.0
+CH5_SS = np.array([[1.0, 0.1], [0.1, 1.0]])
+CH5_F = 0.55
+CH5_N_PRINTED = 0.3521
+
+
+def _desc(p) -> np.ndarray:  # numpy Polynomial -> highest power first
+    return p.coef[::-1]
+
+
+def _nearest_root(roots: np.ndarray) -> Callable[[complex], complex]:
+    """The root nearest to a printed value (to pair printed and computed roots)."""
+    return lambda z: complex(roots[np.argmin(np.abs(roots - z))])
+
+
+@register
+def _chapter4(model: WingModel) -> dict[str, float]:
+    from ..design import effort_index, gain_for_damping, inner_gains, outer_gain
+
+    out: dict[str, float] = {}
+    G0 = model.transfer_matrix(0.0, reduced=True)
+    lead = G0.den[0]
+    b_zeta = gain_for_damping(G0.den, CH4_X, 0.456)
+    out["ch4/b0"] = b_zeta / lead
+    cl = np.roots(np.polyadd(G0.den, b_zeta * np.array([1.0, CH4_X])))
+    s0 = cl[np.argmin(np.abs(-cl.real / np.abs(cl) - 0.456) + 1e3 * (cl.imag <= 0))]
+    ol = np.roots(G0.den)
+    slow = ol[np.argmin(np.abs(ol.real))]
+    fast = ol[np.argmax(np.abs(ol.real))]
+    for name, p in (("fast+", complex(fast.real, abs(fast.imag))), ("fast-", complex(fast.real, -abs(fast.imag))),
+                    ("slow+", complex(slow.real, abs(slow.imag))), ("slow-", complex(slow.real, -abs(slow.imag)))):
+        out[f"ch4/dist/pole {name}"] = abs(s0 - p)
+    out["ch4/dist/zero"] = abs(s0 + CH4_X)
+    J = effort_index(G0, CH4_X, CH4_B0)
+    det = _desc(J.det)
+    for p, v in zip((2, 1, 0), det, strict=True):
+        out[f"eq4.13/detQ/n^{p}"] = float(v)
+    adjb = _desc(J.numerator // np.polynomial.Polynomial([1.0, 0.0, 1.0])) / (CH4_B0**2 * 1e6)
+    for p, v in zip((2, 1, 0), adjb, strict=True):
+        out[f"eq4.14/adjQb/n^{p}"] = float(v)
+    num = _desc(J.numerator) / (CH4_B0**2 * 1e6)
+    den = _desc(J.denominator) / 1e8
+    for p in range(5):
+        out[f"eq4.14/Jnum/n^{p}"] = float(num[4 - p])
+        out[f"eq4.14/Jden/n^{p}"] = float(den[4 - p])
+    out["eq4.14/J scale"] = float(J(0.3) / (np.polyval(num, 0.3) / np.polyval(den, 0.3)))
+    dnum = _desc(J.derivative_numerator) / (CH4_B0**2 * 1e6 * 1e8)  # degree 6
+    for p in range(6):
+        out[f"eq4.14/dJ/n^{p}"] = float(dnum[6 - p])
+    roots = J.derivative_numerator.roots()
+    nearest = _nearest_root(roots)
+    out["eq4.14/roots/4.2777"] = nearest(4.2777).real
+    out["eq4.14/roots/-0.5956"] = nearest(-0.5956 + 0.5691j).real
+    out["eq4.14/roots/0.5691"] = abs(nearest(-0.5956 + 0.5691j).imag)
+    out["eq4.14/roots/-0.3814"] = nearest(-0.3814).real
+    out["ch4/n_opt"] = J.n_opt
+    k = np.array([1.0, J.n_opt])
+    h = inner_gains(G0, k, CH4_X, CH4_B0)
+    out["eq4.16/h1"], out["eq4.16/h2"] = h / CH4_B0
+    kh = np.outer(k, h) / CH4_B0
+    out["ch4/kh/21"], out["ch4/kh/22"] = kh[1, 0], kh[1, 1]
+    Ginv = np.linalg.inv(G0.dcgain())
+    out["ch4/G0inv/11"], out["ch4/G0inv/12"], out["ch4/G0inv/22"] = Ginv[0, 0], Ginv[0, 1], Ginv[1, 1]
+    for f, eq in ((0.0, "4.17"), (0.5, "4.18")):
+        P = outer_gain(G0.dcgain(), k, h, 0.1 * np.eye(2), f)
+        for i in range(2):
+            for j in range(2):
+                out[f"eq{eq}/P{i + 1}{j + 1}"] = float(P[i, j])
+    return out
+
+
+@register
+def _chapter5(model: WingModel) -> dict[str, float]:
+    from ..design import compensated_plant, conventional_gains, effort_index, inner_gains, notch_compensator, outer_gain
+
+    out: dict[str, float] = {}
+    notch = notch_compensator(model, 0.0, poles=(-12.5, -13.0))
+    out.update({"eq5.1/b1": notch.b1, "eq5.1/b2": notch.b2, "eq5.1/a1": notch.a1, "eq5.1/a2": notch.a2})
+    G = compensated_plant(model.transfer_matrix(0.0, reduced=True), notch)
+    for i, j in ((1, 1), (1, 2), (2, 2)):
+        s1, s0 = G.num[i - 1, j - 1]
+        out[f"eq5.5/num{i}{j}/s^0"] = float(s0)
+        out[f"eq5.5/num{i}{j}/ratio"] = float(s1 / s0)
+    q, _ = np.polydiv(G.den, notch.compensator.den)
+    out["eq5.5/den/b1"], out["eq5.5/den/b0"] = float(q[1]), float(q[2])
+    out["ch5/Q/s1/11"], out["ch5/Q/s1/22"] = float(G.num[0, 0, 0]), float(G.num[1, 1, 0])
+    J = effort_index(G, CH5_X, CH5_B0)
+    for p, v in zip((2, 1, 0), _desc(J.det), strict=True):
+        out[f"ch5/detQ/n^{p}"] = float(v)
+    num = _desc(J.numerator) / 1e4
+    den = _desc(J.denominator) / 1e3
+    for p in range(5):
+        out[f"eq5.7/Jnum/n^{p}"] = float(num[4 - p])
+        out[f"eq5.7/Jden/n^{p}"] = float(den[4 - p])
+    dnum = _desc(J.derivative_numerator) / 1e7
+    for p in range(7):
+        out[f"ch5/dJ/n^{p}"] = float(dnum[6 - p])
+    roots = J.derivative_numerator.roots()
+    nearest = _nearest_root(roots)
+    out["ch5/roots/4.7406"] = nearest(4.7406).real
+    out["ch5/roots/-1.2184"] = nearest(-1.2184).real
+    out["ch5/roots/-0.2411"] = nearest(-0.2411 + 0.7622j).real
+    out["ch5/roots/0.7622"] = abs(nearest(-0.2411 + 0.7622j).imag)
+    out["ch5/roots/-0.3527"] = nearest(-0.3527).real
+    out["ch5/n_opt"] = J.n_opt
+    # Downstream values at the printed n, to isolate each step's slips.
+    k = np.array([1.0, CH5_N_PRINTED])
+    h = inner_gains(G, k, CH5_X, CH5_B0)
+    out["eq5.8/h1"], out["eq5.8/h2"] = h
+    Ginv = np.linalg.inv(G.dcgain())
+    out["ch5/G0inv/11"], out["ch5/G0inv/12"], out["ch5/G0inv/22"] = Ginv[0, 0], Ginv[0, 1], Ginv[1, 1]
+    kh = np.outer(k, h)
+    out["ch5/kh/21"], out["ch5/kh/22"] = kh[1, 0], kh[1, 1]
+    M = Ginv + kh
+    for i in range(2):
+        for j in range(2):
+            out[f"eq5.9/M{i + 1}{j + 1}"] = float(M[i, j])
+    # det(I - f Ss) and Ss adj(I - f Ss) as polynomials in f (exact by interpolation at f = 0, 1, 2).
+    fs = np.array([0.0, 1.0, 2.0])
+    dets = [np.linalg.det(np.eye(2) - f * CH5_SS) for f in fs]
+    out["eq5.9/den f^2"] = float(np.polyfit(fs, dets, 2)[0])
+    diag = [(CH5_SS @ (np.linalg.det(np.eye(2) - f * CH5_SS) * np.linalg.inv(np.eye(2) - f * CH5_SS)))[0, 0]
+            for f in (0.1, 0.4, 0.7)]
+    out["eq5.9/num f"] = float(np.polyfit([0.1, 0.4, 0.7], diag, 1)[0])
+    P = outer_gain(G.dcgain(), k, h, CH5_SS, CH5_F)
+    K, H = conventional_gains(P, k, h, CH5_F)
+    for i in range(2):
+        for j in range(2):
+            ij = f"{i + 1}{j + 1}"
+            out[f"eq5.10/P{ij}"] = float(P[i, j])
+            out[f"eq5.11/P{ij}"] = float(P[i, j] / 100)
+            out[f"eq5.14/H{ij}"] = float(H[i, j])
+            out[f"eq5.16/H{ij}"] = float(100 * H[i, j])
+    out["eq5.12/f"] = 100 * CH5_F
+    return out
+
+
+@register
+def _table1(model: WingModel) -> dict[str, float]:
+    from ..design import synthesize_filter
+
+    f = synthesize_filter(25.5, 162.5, 0.895, 161.5)
+    return {f"table1/{k}": f.R[k] / 1e3 for k in ("R1", "R3", "R4", "R8")}
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const POLL: Duration = Duration::from_millis(50);
 
@@ -97,6 +97,9 @@ fn system(
     })
 }
 
+/// Batches smaller than this (run-steps) run inline: they finish in milliseconds.
+const INLINE_WORK: u64 = 1 << 21;
+
 /// Run `f` detached, polling for signals and reporting progress.
 fn run_detached<T: Send>(
     py: Python<'_>,
@@ -110,23 +113,27 @@ fn run_detached<T: Send>(
     let done = AtomicU64::new(0);
     let progress_ref = &progress;
     let out: Result<CoreResult<T>, PyErr> = py.detach(|| {
+        let ctl = Control {
+            cancel: &cancel,
+            progress: &done,
+        };
+        if total <= INLINE_WORK {
+            return Ok(guarded(|| f(&ctl, pool.as_ref())));
+        }
         std::thread::scope(|scope| {
-            let ctl = Control {
-                cancel: &cancel,
-                progress: &done,
-            };
+            let (tx, rx) = std::sync::mpsc::channel();
             let pool_ref = pool.as_ref();
-            let handle = scope.spawn(move || guarded(|| f(&ctl, pool_ref)));
-            let mut last_poll = Instant::now();
+            let ctl_ref = &ctl;
+            let handle = scope.spawn(move || {
+                let r = guarded(|| f(ctl_ref, pool_ref));
+                let _ = tx.send(());
+                r
+            });
             loop {
-                if handle.is_finished() {
-                    break;
+                match rx.recv_timeout(POLL) {
+                    Ok(()) | Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
                 }
-                std::thread::sleep(Duration::from_millis(2));
-                if last_poll.elapsed() < POLL {
-                    continue;
-                }
-                last_poll = Instant::now();
                 let polled = Python::attach(|py| -> PyResult<()> {
                     py.check_signals()?;
                     if let Some(cb) = progress_ref {

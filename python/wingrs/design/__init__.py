@@ -1,0 +1,56 @@
+"""Controller and compensator design: least effort, notch filter and its circuit, Nyquist array."""
+
+from .circuit import (
+    ActiveFilter,
+    RoundedFilter,
+    filter_response,
+    round_filter,
+    synthesize_filter,
+)
+from .least_effort import (
+    DistributedGains,
+    EffortIndex,
+    EffortMinimum,
+    LeastEffortDesign,
+    RootLocus,
+    conventional_gains,
+    design_wing,
+    distribute_gains,
+    effort_index,
+    gain_for_damping,
+    inner_gains,
+    least_effort,
+    minimise_effort,
+    outer_gain,
+    q_matrix,
+    root_locus,
+)
+from .notch import NotchDesign, compensated_plant, least_damped_pair, notch_compensator
+
+__all__ = [
+    "least_effort",
+    "design_wing",
+    "LeastEffortDesign",
+    "EffortIndex",
+    "EffortMinimum",
+    "effort_index",
+    "minimise_effort",
+    "q_matrix",
+    "inner_gains",
+    "RootLocus",
+    "root_locus",
+    "gain_for_damping",
+    "outer_gain",
+    "conventional_gains",
+    "DistributedGains",
+    "distribute_gains",
+    "NotchDesign",
+    "notch_compensator",
+    "compensated_plant",
+    "least_damped_pair",
+    "ActiveFilter",
+    "RoundedFilter",
+    "synthesize_filter",
+    "filter_response",
+    "round_filter",
+]

@@ -418,3 +418,16 @@ def test_accepts_python_control_and_scipy_systems(small):
     assert np.array_equal(a, b) and np.array_equal(a, c)
     with pytest.raises(InputError):
         wingrs.simulate("not a system", 0.1, DT)
+
+
+def test_energy_trace_matches_trajectory_integral():
+    cl = thesis_loop(0.0)
+    kw = dict(noise=WhiteNoise({"delta[0]": 1.0}), seed=2)
+    s = wingrs.simulate_summary(cl, 0.3, DT, 6, energy=["u[0]", "u[1]"], rule="rectangle", energy_every=50, **kw)
+    traj = wingrs.simulate(cl, 0.3, DT, 6, outputs=["u[0]", "u[1]"], **kw)
+    sq = np.sum(traj.outputs**2, axis=0)  # (runs, T)
+    cum = np.concatenate([np.zeros((6, 1)), np.cumsum(sq[:, :-1], axis=1) * DT], axis=1)
+    assert np.allclose(s.energy_time, traj.time[::50])
+    assert np.allclose(s.energy_trace, cum[:, ::50], rtol=1e-12, atol=1e-15)
+    mean, lo, hi = s.energy_band()
+    assert np.all(lo <= mean) and np.all(mean <= hi) and mean[-1] == pytest.approx(s.energy.mean())

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg as sla
+import wingrs
 from conftest import assert_same_roots, impedance_numpy, random_wing
 
 SPEEDS = [0.0, 5.0, 10.0, 15.0, 20.0]
@@ -230,3 +231,17 @@ def test_analyze_report(frazer):
     assert "flutter speed" in text and "divergence speed" in text
     with pytest.raises(TypeError):
         frazer.analyze([0], bogus=1)
+
+
+@pytest.mark.parametrize("proper", [False, True])
+def test_transfer_matrix_realisation(proper):
+    rng = np.random.default_rng(3)
+    den = np.poly(-rng.uniform(0.5, 20, size=4))
+    num = rng.normal(size=(2, 3, 5 if proper else 3))
+    G = wingrs.TransferMatrix(num, den)
+    ss = G.to_state_space()
+    assert ss.nstates == 4 * 3
+    w = 1j * np.logspace(-1, 2, 50)
+    assert np.allclose(ss(w), G(w), rtol=1e-9)
+    with pytest.raises(wingrs.InputError, match="improper"):
+        wingrs.TransferMatrix(rng.normal(size=(2, 2, 6)), den).to_state_space()

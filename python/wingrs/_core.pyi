@@ -71,6 +71,7 @@ def simulate_summary(
     energy: list[int],
     stats: list[int],
     rule: str,
+    energy_every: int,
     progress: Callable[[int, int], object] | None,
 ) -> dict[str, _F64]: ...
 def simulate_trajectories(

@@ -133,6 +133,55 @@ class TransferMatrix:
         """Roots of the common denominator."""
         return np.roots(self._den)
 
+    def to_state_space(self) -> StateSpace:
+        """A state-space realisation in block controller form (``n m`` states, ``n = deg den``).
+
+        ``A`` is the block companion matrix of the monic denominator, ``B = [0; ...; 0; I]``;
+        block ``k`` is scaled by ``w0^(n - 1 - k)``, ``w0 = |den(0)/lead|^(1/n)``, which
+        balances the companion matrix. A proper (not strictly proper) entry gives ``D``.
+
+        Returns
+        -------
+        StateSpace
+
+        Raises
+        ------
+        InputError
+            If some entry is improper (numerator degree above the denominator's).
+        """
+        p, m = self.shape
+        den = self._den
+        n = den.size - 1
+        num = self._num
+        L = num.shape[2]
+        if L > n + 1 and np.any(num[:, :, : L - n - 1] != 0):
+            raise InputError("the transfer matrix is improper (a numerator degree exceeds the denominator's)")
+        N = np.zeros((p, m, n + 1))
+        keep = min(L, n + 1)
+        N[:, :, n + 1 - keep:] = num[:, :, L - keep:]
+        lead = den[0]
+        a = den / lead  # monic, highest first
+        D = N[:, :, 0] / lead  # coefficient of s^n
+        # strictly proper remainder: N - D * den, coefficients of s^{n-1} .. s^0
+        R = (N[:, :, 1:] / lead) - D[:, :, None] * a[None, None, 1:]
+        if n == 0:
+            return StateSpace(np.zeros((0, 0)), np.zeros((0, m)), np.zeros((p, 0)), D,
+                              inputs=self.inputs, outputs=self.outputs)
+        a0 = abs(a[-1])
+        w0 = a0 ** (1.0 / n) if a0 > 0 else 1.0
+        ns = n * m
+        A = np.zeros((ns, ns))
+        for blk in range(n - 1):
+            A[blk * m:(blk + 1) * m, (blk + 1) * m:(blk + 2) * m] = w0 * np.eye(m)
+        for blk in range(n):  # a[n - blk] multiplies s^blk
+            A[(n - 1) * m:, blk * m:(blk + 1) * m] = -a[n - blk] * w0 ** (blk - n + 1) * np.eye(m)
+        B = np.zeros((ns, m))
+        B[(n - 1) * m:, :] = np.eye(m)
+        C = np.zeros((p, ns))
+        for blk in range(n):  # R[..., n - 1 - blk] multiplies s^blk
+            C[:, blk * m:(blk + 1) * m] = R[:, :, n - 1 - blk] * w0 ** (blk - n + 1)
+        return StateSpace(A, B, C, D, inputs=self.inputs, outputs=self.outputs)
+
     def to_control(self) -> Any:
         """The same system as a python-control ``TransferFunction`` (MIMO)."""
         import control

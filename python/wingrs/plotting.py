@@ -86,3 +86,46 @@ def plot_root_locus(rl: Any, ax: Any = None, **kwargs: Any) -> Any:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize="small")
     return ax
+
+
+def plot_nyquist_array(arr: Any, axes: Any = None, bands: str = "row", circles: int = 40, **kwargs: Any) -> Any:
+    """Draw an m x m Nyquist array, Gershgorin bands on the diagonal elements (figures 6.1, 6.2)."""
+    m = arr.size
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(m, m, figsize=(3.2 * m, 3.0 * m), squeeze=False)
+    axes = np.asarray(axes).reshape(m, m)
+    radius = {"row": arr.row_radius, "column": arr.col_radius}.get(bands)
+    idx = np.unique(np.linspace(0, arr.omega.size - 1, circles).astype(int)) if circles else []
+    for i in range(m):
+        for j in range(m):
+            ax = axes[i, j]
+            g = arr.G[:, i, j]
+            ax.plot(g.real, g.imag, lw=1.0, **kwargs)
+            ax.plot(g.real, -g.imag, lw=0.6, ls="--", color="0.6")
+            if i == j and radius is not None:
+                th = np.linspace(0, 2 * np.pi, 60)
+                for t in idx:
+                    c = g[t]
+                    r = radius[t, i]
+                    ax.plot(c.real + r * np.cos(th), c.imag + r * np.sin(th), color="C1", lw=0.5, alpha=0.6)
+            ax.plot([0], [0], "k+", ms=8)
+            ax.set_title(f"{'inverse ' if arr.inverse else ''}q{i + 1}{j + 1}(jw)", fontsize="small")
+            ax.grid(True, alpha=0.3)
+            ax.set_aspect("equal", adjustable="datalim")
+    return axes
+
+
+def plot_dominance(arr: Any, ax: Any = None, **kwargs: Any) -> Any:
+    """Row and column dominance ratios against frequency."""
+    ax = get_axes(ax)
+    for i in range(arr.size):
+        ax.semilogx(arr.omega, arr.row_ratio[:, i], label=f"row {i + 1}", **kwargs)
+        ax.semilogx(arr.omega, arr.col_ratio[:, i], ls="--", label=f"column {i + 1}", **kwargs)
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xlabel("frequency (rad/s)")
+    ax.set_ylabel("band radius / |q_ii|")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax

@@ -178,6 +178,10 @@ class SummaryResult:
         Horizon.
     rule : str
         Energy quadrature rule.
+    energy_time : ndarray, shape (K,)
+        Times of the energy trace (empty without ``energy_every``).
+    energy_trace : ndarray, shape (runs, K)
+        Cumulative energy ``E(t)`` at ``energy_time``.
     """
 
     energy: np.ndarray
@@ -189,6 +193,30 @@ class SummaryResult:
     stat_labels: list[str]
     t_end: float
     rule: str
+    energy_time: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    energy_trace: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+
+    def energy_band(self, level: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Mean cumulative energy over the runs that did not diverge, with a confidence band.
+
+        Parameters
+        ----------
+        level : float, optional
+            Confidence level of the band (normal approximation of the mean).
+
+        Returns
+        -------
+        mean, low, high : ndarray, shape (K,)
+        """
+        from scipy import stats
+
+        if self.energy_trace.size == 0:
+            raise InputError("no energy trace: simulate with energy_every > 0")
+        ok = ~self.diverged
+        tr = self.energy_trace[ok]
+        mean = tr.mean(axis=0)
+        half = stats.norm.ppf(0.5 + level / 2) * tr.std(axis=0, ddof=1) / np.sqrt(max(1, tr.shape[0]))
+        return mean, mean - half, mean + half
 
     @property
     def diverged(self) -> np.ndarray:
@@ -533,7 +561,7 @@ def simulate_summary(sys: Any, t_end: float, dt: float, runs: int = 1, *, steps:
                      inputs: Any = None, noise: WhiteNoise | None = None, seed: int = 0,
                      first_run: int = 0, initial_state: Any = None, method: str = "rk4",
                      energy: Any = None, stats: Any = None, rule: str = "trapezoid",
-                     threads: int | None = None, progress: Any = None,
+                     energy_every: int = 0, threads: int | None = None, progress: Any = None,
                      divergence_bound: float = _DEFAULT_BOUND, **kwargs: Any) -> SummaryResult:
     """Simulate a batch of runs keeping only per-run summaries.
 
@@ -571,6 +599,8 @@ def simulate_summary(sys: Any, t_end: float, dt: float, runs: int = 1, *, steps:
         Energy quadrature: ``"trapezoid"`` is the step-consistent trapezoid
         ``dt/2 (|C x_k + D w_k|^2 + |C x_{k+1} + D w_k|^2)`` per step (both ends with
         the input held on that step); ``"rectangle"`` is ``dt |C x_k + D w_k|^2``.
+    energy_every : int, optional
+        Also keep the cumulative energy every this many steps (0: only the total).
     threads : int, optional
         Worker threads (default: all cores).
     progress : bool or callable, optional
@@ -594,13 +624,17 @@ def simulate_summary(sys: Any, t_end: float, dt: float, runs: int = 1, *, steps:
     args = _engine_args(c, steps, inputs, noise, initial_state, dt)
     cb, bar = _progress(progress, "simulate")
     try:
-        out = _core.simulate_summary(ss.A, ss.B, ss.C, ss.D, args, energy=e, stats=s, rule=rule, progress=cb)
+        every = as_int(energy_every, "energy_every", minimum=0)
+        out = _core.simulate_summary(ss.A, ss.B, ss.C, ss.D, args, energy=e, stats=s, rule=rule,
+                                     energy_every=every, progress=cb)
     finally:
         if bar is not None:
             bar.close()
     _warn_diverged(out["diverged_at"])
+    trace_t = c["timepts"][::every] if every else np.zeros(0)
     return SummaryResult(out["energy"], out["rms"], out["peak"], out["final_state"], out["diverged_at"],
-                         [ss.outputs[i] for i in e], [ss.outputs[i] for i in s], float(c["timepts"][-1]), rule)
+                         [ss.outputs[i] for i in e], [ss.outputs[i] for i in s], float(c["timepts"][-1]), rule,
+                         trace_t, out["energy_trace"])
 
 
 @dataclass(frozen=True)

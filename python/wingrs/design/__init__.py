@@ -26,6 +26,19 @@ from .least_effort import (
     root_locus,
 )
 from .notch import NotchDesign, compensated_plant, least_damped_pair, notch_compensator
+from .nyquist import (
+    Dominance,
+    NyquistArray,
+    NyquistArrayDesign,
+    OstrowskiBands,
+    RosenbrockStability,
+    encirclements,
+    frequency_grid,
+    nyquist_array,
+    nyquist_design,
+    ostrowski_bands,
+    rosenbrock_stability,
+)
 
 __all__ = [
     "least_effort",
@@ -53,4 +66,15 @@ __all__ = [
     "synthesize_filter",
     "filter_response",
     "round_filter",
+    "frequency_grid",
+    "nyquist_array",
+    "NyquistArray",
+    "Dominance",
+    "encirclements",
+    "rosenbrock_stability",
+    "RosenbrockStability",
+    "ostrowski_bands",
+    "OstrowskiBands",
+    "nyquist_design",
+    "NyquistArrayDesign",
 ]

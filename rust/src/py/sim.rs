@@ -227,7 +227,7 @@ impl BatchArgs<'_> {
 
 /// Summary-mode batch: energy, RMS, peak, final state and divergence per run.
 #[pyfunction]
-#[pyo3(signature = (a, b, c, d, args, *, energy, stats, rule, progress))]
+#[pyo3(signature = (a, b, c, d, args, *, energy, stats, rule, energy_every, progress))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_summary<'py>(
     py: Python<'py>,
@@ -239,6 +239,7 @@ pub fn simulate_summary<'py>(
     energy: Vec<usize>,
     stats: Vec<usize>,
     rule: &str,
+    energy_every: usize,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sys = system(&a, &b, &c, &d)?;
@@ -246,7 +247,17 @@ pub fn simulate_summary<'py>(
     let rule = self::rule(rule)?;
     let total = (spec.runs as u64).saturating_mul(spec.n_steps as u64);
     let s = run_detached(py, total, progress, threads, |ctl, pool| {
-        run_summary(&sys, &inputs, &spec, &energy, &stats, rule, ctl, pool)
+        run_summary(
+            &sys,
+            &inputs,
+            &spec,
+            &energy,
+            &stats,
+            rule,
+            energy_every,
+            ctl,
+            pool,
+        )
     })?;
     let out = PyDict::new(py);
     out.set_item("energy", out1(py, s.energy))?;
@@ -254,6 +265,7 @@ pub fn simulate_summary<'py>(
     out.set_item("peak", out2(py, s.runs, s.n_stats, s.peak)?)?;
     out.set_item("final_state", out2(py, s.runs, s.n, s.final_state)?)?;
     out.set_item("diverged_at", out1(py, s.diverged_at))?;
+    out.set_item("energy_trace", out2(py, s.runs, s.n_trace, s.energy_trace)?)?;
     Ok(out)
 }
 

@@ -150,6 +150,9 @@ pub struct Summary {
     pub final_state: Vec<f64>,
     /// Time at which a run diverged; +inf for runs that did not.
     pub diverged_at: Vec<f64>,
+    /// Cumulative energy at every `trace_every`-th sample: runs x n_trace.
+    pub n_trace: usize,
+    pub energy_trace: Vec<f64>,
 }
 
 /// Sampled outputs, laid out runs x channels x times.
@@ -352,6 +355,10 @@ struct SummarySink<'s> {
     sumsq: Vec<Lane>,
     peak: Vec<Lane>,
     prev_dw: Vec<Lane>,
+    /// Record the cumulative energy every `trace_every` samples (0: never).
+    trace_every: usize,
+    n_trace: usize,
+    out_trace: &'s mut [f64],
     out_energy: &'s mut [f64],
     out_rms: &'s mut [f64],
     out_peak: &'s mut [f64],
@@ -370,14 +377,31 @@ impl Sink for SummarySink<'_> {
             ),
             EnergyRule::Rectangle => (0.0, if last { 0.0 } else { self.dt }),
         };
+        // Step k - 1 ends here (minus part), step k starts (plus part).
+        let mut em: Lane = [0.0; LANES];
+        let mut ep: Lane = [0.0; LANES];
         for (&e, prev) in self.energy_idx.iter().zip(self.prev_dw.iter_mut()) {
             let (ye, de) = (&y[e], &dw[e]);
             for l in 0..LANES {
                 let zp = ye[l] + de[l];
                 let zm = ye[l] + prev[l];
-                self.energy[l] += wt[l] * (c_minus * zm * zm + c_plus * zp * zp);
+                em[l] += zm * zm;
+                ep[l] += zp * zp;
                 prev[l] = de[l];
             }
+        }
+        for l in 0..LANES {
+            self.energy[l] += wt[l] * c_minus * em[l];
+        }
+        if self.trace_every > 0 && k.is_multiple_of(self.trace_every) {
+            // E(t_k): the integral up to this sample.
+            let t = k / self.trace_every;
+            for (l, e) in self.energy.iter().enumerate().take(self.out_energy.len()) {
+                self.out_trace[l * self.n_trace + t] = *e;
+            }
+        }
+        for l in 0..LANES {
+            self.energy[l] += wt[l] * c_plus * ep[l];
         }
         for ((&st, sq), pk) in self
             .stat_idx
@@ -861,6 +885,7 @@ pub fn run_summary(
     energy: &[usize],
     stats: &[usize],
     rule: EnergyRule,
+    trace_every: usize,
     ctl: &Control,
     pool: Option<&rayon::ThreadPool>,
 ) -> CoreResult<Summary> {
@@ -884,6 +909,18 @@ pub fn run_summary(
     let isa = Isa::detect();
     let r = spec.runs;
     let (ne, ns, n) = (energy.len(), stats.len(), sys.n);
+    let n_trace = if trace_every > 0 {
+        spec.n_steps / trace_every + 1
+    } else {
+        0
+    };
+    if n_trace > 0 && r.checked_mul(n_trace).is_none_or(|c| c > (1usize << 31)) {
+        return Err(CoreError::Memory {
+            msg: format!(
+                "an energy trace of {r} runs x {n_trace} points is too large; raise energy_every"
+            ),
+        });
+    }
     let mut out = Summary {
         runs: r,
         n_energy: ne,
@@ -894,16 +931,20 @@ pub fn run_summary(
         peak: vec![0.0; r * ns],
         final_state: vec![0.0; r * n],
         diverged_at: vec![f64::INFINITY; r],
+        n_trace,
+        // one slot per run even without a trace, so the chunk zip below covers every run
+        energy_trace: vec![0.0; r * n_trace.max(1)],
     };
     let res: CoreResult<()> = in_pool(pool, || {
         out.energy
             .par_chunks_mut(LANES)
+            .zip(out.energy_trace.par_chunks_mut(LANES * n_trace.max(1)))
             .zip(out.rms.par_chunks_mut(LANES * ns.max(1)))
             .zip(out.peak.par_chunks_mut(LANES * ns.max(1)))
             .zip(out.final_state.par_chunks_mut(LANES * n.max(1)))
             .zip(out.diverged_at.par_chunks_mut(LANES))
             .enumerate()
-            .try_for_each(|(ci, ((((e, rms), pk), fin), div))| {
+            .try_for_each(|(ci, (((((e, tr), rms), pk), fin), div))| {
                 let lanes = e.len();
                 let mut sink = SummarySink {
                     dt: spec.dt,
@@ -916,6 +957,9 @@ pub fn run_summary(
                     sumsq: vec![[0.0; LANES]; ns],
                     peak: vec![[0.0; LANES]; ns],
                     prev_dw: vec![[0.0; LANES]; energy_idx.len()],
+                    trace_every,
+                    n_trace,
+                    out_trace: tr,
                     out_energy: e,
                     out_rms: rms,
                     out_peak: pk,
@@ -946,6 +990,9 @@ pub fn run_summary(
             })
     });
     res?;
+    if n_trace == 0 {
+        out.energy_trace.clear();
+    }
     Ok(out)
 }
 
@@ -1127,6 +1174,7 @@ mod tests {
                 &[1],
                 &[1],
                 rule,
+                0,
                 &ctl(&c, &p),
                 None,
             )
@@ -1153,6 +1201,7 @@ mod tests {
             &[0, 1],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &ctl(&c, &p),
             None,
         )
@@ -1166,6 +1215,7 @@ mod tests {
             &[0, 1],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &ctl(&c, &p),
             None,
         )
@@ -1183,6 +1233,7 @@ mod tests {
             &[0, 1],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &ctl(&c, &p),
             Some(&pool),
         )
@@ -1212,6 +1263,7 @@ mod tests {
             &[0],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &ctl(&c, &p),
             None,
         )
@@ -1229,6 +1281,41 @@ mod tests {
     }
 
     #[test]
+    fn energy_trace_is_the_running_integral() {
+        // Output 1 is w: a unit step has E(t) = t at every checkpoint.
+        let (c, p) = (AtomicBool::new(false), AtomicU64::new(0));
+        let inputs = Inputs {
+            steps: vec![StepInput {
+                channel: 0,
+                amplitude: 1.0,
+                start: 0.0,
+            }],
+            ..Default::default()
+        };
+        for rule in [EnergyRule::Trapezoid, EnergyRule::Rectangle] {
+            let s = run_summary(
+                &oscillator(),
+                &inputs,
+                &spec(3, 500),
+                &[1],
+                &[1],
+                rule,
+                100,
+                &ctl(&c, &p),
+                None,
+            )
+            .unwrap();
+            assert_eq!(s.n_trace, 6);
+            for r in 0..3 {
+                for t in 0..6 {
+                    assert!((s.energy_trace[r * 6 + t] - t as f64 * 1.0).abs() < 1e-12);
+                }
+                assert!((s.energy_trace[r * 6 + 5] - s.energy[r]).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
     fn cancel_stops_the_batch() {
         let (c, p) = (AtomicBool::new(true), AtomicU64::new(0));
         let r = run_summary(
@@ -1238,6 +1325,7 @@ mod tests {
             &[0],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &ctl(&c, &p),
             None,
         );
@@ -1253,7 +1341,7 @@ mod tests {
         let mut s = spec(1, 10);
         s.dt = 0.0;
         assert!(matches!(
-            run_summary(&sys, &i, &s, &[0], &[0], EnergyRule::Trapezoid, &k, None),
+            run_summary(&sys, &i, &s, &[0], &[0], EnergyRule::Trapezoid, 0, &k, None),
             Err(CoreError::StepSize { .. })
         ));
         assert!(run_summary(
@@ -1263,6 +1351,7 @@ mod tests {
             &[0],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &k,
             None
         )
@@ -1274,6 +1363,7 @@ mod tests {
             &[0],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &k,
             None
         )
@@ -1285,6 +1375,7 @@ mod tests {
             &[5],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &k,
             None
         )
@@ -1317,6 +1408,7 @@ mod tests {
             &[0],
             &[0],
             EnergyRule::Trapezoid,
+            0,
             &k,
             None
         )

@@ -909,11 +909,7 @@ pub fn run_summary(
     let isa = Isa::detect();
     let r = spec.runs;
     let (ne, ns, n) = (energy.len(), stats.len(), sys.n);
-    let n_trace = if trace_every > 0 {
-        spec.n_steps / trace_every + 1
-    } else {
-        0
-    };
+    let n_trace = spec.n_steps.checked_div(trace_every).map_or(0, |q| q + 1);
     if n_trace > 0 && r.checked_mul(n_trace).is_none_or(|c| c > (1usize << 31)) {
         return Err(CoreError::Memory {
             msg: format!(

@@ -79,7 +79,7 @@ def evaluate(plant: Any, s: Any) -> np.ndarray:
 
 
 def frequency_grid(plant: Any = None, w_min: float | None = None, w_max: float | None = None, n: int = 600,
-                   refine: int = 80) -> np.ndarray:
+                   refine: int = 400) -> np.ndarray:
     """A frequency grid that resolves the plant's resonances.
 
     Log-spaced points over ``[w_min, w_max]`` plus ``refine`` points packed
@@ -113,7 +113,7 @@ def frequency_grid(plant: Any = None, w_min: float | None = None, w_max: float |
     for w0, z in zip(wn, zeta, strict=True):
         if w0 > 0 and 0 < z < 0.5 and lo <= w0 <= hi:
             bw = max(2 * z * w0, 1e-6 * w0)
-            grid.append(w0 + bw * np.linspace(-4, 4, int(refine)))
+            grid.append(w0 + bw * np.linspace(-6, 6, int(refine)))
     g = np.unique(np.concatenate(grid))
     return g[(g > 0) & (g >= lo) & (g <= hi)]
 

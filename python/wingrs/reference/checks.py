@@ -218,6 +218,37 @@ def _table1(model: WingModel) -> dict[str, float]:
     return {f"table1/{k}": f.R[k] / 1e3 for k in ("R1", "R3", "R4", "R8")}
 
 
+def _dc_block(cl, outputs: list[str], inputs: list[str]) -> np.ndarray:
+    G = cl.system.dcgain()
+    return G[np.ix_([cl.system.output_index(o) for o in outputs], [cl.system.input_index(i) for i in inputs])]
+
+
+@register
+def _chapters6to9(model: WingModel) -> dict[str, float]:
+    from ..design import design_wing, notch_compensator, nyquist_design
+    from ..simulate import Step, simulate
+
+    out: dict[str, float] = {}
+    na = nyquist_design(model=model, v=0.0, gains=(0.1, 0.1))
+    out["eq6.2/G0inv/11"], out["eq6.2/G0inv/12"], out["eq6.2/G0inv/22"] = na.Kp[0, 0], na.Kp[0, 1], na.Kp[1, 1]
+    out["eq6.3/k"] = float(na.prefilter[0])
+    both = simulate(model.state_space(0.0), 5.0, 1e-3, steps=[Step(0), Step(1)]).outputs[:, 0, :]
+    out["ch7/open peak q1"], out["ch7/open peak q2"] = np.abs(both).max(axis=1)
+    ch4 = design_wing(model, 0.0, x=CH4_X, b0=CH4_B0, Ss=0.1 * np.eye(2), F=0.0)
+    inner = simulate(ch4.closed_loop(structure="inner"), 2.0, 1e-3, steps=[Step("rbar")],
+                     outputs=["y[0]", "y[1]"]).outputs[:, 0, :]
+    out["ch7/inner peak q1"], out["ch7/inner peak q2"] = np.abs(inner).max(axis=1)
+    notch = notch_compensator(model, 0.0)
+    ch5 = design_wing(model, 0.0, x=CH5_X, b0=CH5_B0, notch=notch, Ss=CH5_SS, F=CH5_F)
+    Y, D = ["y[0]", "y[1]"], ["delta[0]", "delta[1]"]
+    s0 = 100 * (1 - np.diag(_dc_block(ch5.closed_loop(0.0), Y, D)))
+    out["ch8/suppression v=0"] = float(s0.min())
+    s20 = 100 * (1 - np.diag(_dc_block(ch5.closed_loop(20.0), Y, D)))
+    out["ch8/suppression v=20"] = float(s20[0])
+    out["ch9/suppression"] = float(100 * (1 - np.diag(_dc_block(na.closed_loop(0.0), Y, D))).min())
+    return out
+
+
 @dataclass(frozen=True)
 class Verdict:
     """A printed value beside the computed one.

@@ -407,8 +407,49 @@ _TABLE1: list[PrintedValue] = [
 ]
 
 
+_FIG = ("read off the thesis's figures (the text gives no simulation settings); computed under the stated "
+        "interpretation")
+_OL_PEAK = (
+    "Read off figures 7.1/7.2, whose simulation settings are not given. For unit steps on both forces the "
+    "full model peaks at 1.19e-3 (q1) and 1.77e-3 (q2), the reduced model at 1.27e-3 and 1.89e-3: each printed "
+    "value matches one model but not both, so the figure cannot be identified."
+)
+_IN_PEAK = (
+    "Read off figure 7.3, whose settings are not given. A unit step on rbar gives peaks 6.27e-4 (q1) and "
+    "5.37e-4 (q2) with the recomputed h, 6.40e-4 and 5.50e-4 with the printed h of equation 4.16; neither "
+    "matches both printed values."
+)
+
+
+_CH6_9: list[PrintedValue] = [
+    _pv("eq6.2/G0inv/11", "Equation 6.2", "precompensator G0(0)^-1 (1,1)", 2502.7),
+    _pv("eq6.2/G0inv/12", "Equation 6.2", "precompensator G0(0)^-1 (1,2)", -614.7),
+    _pv("eq6.2/G0inv/22", "Equation 6.2", "precompensator G0(0)^-1 (2,2)", 1487.7),
+    _pv("eq6.3/k", "Equation 6.3", "reference gain k giving unit steady state with k1 = k2 = 0.1", 11.0),
+    _pv("ch7/open peak q1", "Section 7.1 (figures 7.1, 7.2)", "open-loop peak of q1, unit steps on both forces, "
+        "full model", 1.3e-3, NOT_REPRODUCIBLE, _OL_PEAK, atol=5e-5, note=_FIG),
+    _pv("ch7/open peak q2", "Section 7.1 (figures 7.1, 7.2)", "open-loop peak of q2, unit steps on both forces, "
+        "full model", 1.8e-3, atol=5e-5, note=_FIG),
+    _pv("ch7/inner peak q1", "Section 7.1 (figure 7.3)", "inner-loop peak of q1, unit step on rbar", 6.2e-4,
+        NOT_REPRODUCIBLE, _IN_PEAK, atol=5e-6, note=_FIG),
+    _pv("ch7/inner peak q2", "Section 7.1 (figure 7.3)", "inner-loop peak of q2, unit step on rbar", 5.2e-4,
+        NOT_REPRODUCIBLE, _IN_PEAK, atol=5e-6, note=_FIG),
+    _pv("ch8/suppression v=0", "Chapter 8 (figures 8.1a, b)", "steady-state disturbance suppression at v = 0, "
+        "% (the smaller of the two channels)", 55.0, rtol=0.0, atol=0.5, note="printed to the nearest percent"),
+    _pv("ch8/suppression v=20", "Chapter 8 (figures 8.1i, j)", "steady-state suppression of delta[0] at v = 20, %",
+        57.0, ERRATUM, "The thesis simulated its printed gains (h of 5.8 at n = 0.3521 and P of 5.10, which carry "
+        "the chapter-5 errata): with them the model gives 56.80 %, the printed 57 %; the recomputed design gives "
+        "57.51 %. (The other channel, delta[1], is suppressed by 53.3 %.)", rtol=0.0, atol=0.5,
+        note="printed to the nearest percent"),
+    _pv("ch9/suppression", "Chapter 9 (figures 9.3, 9.4)", "steady-state suppression of the Nyquist-array loop at "
+        "v = 0, %", 10.0, ERRATUM, "With G(0) K_p = I and loop gains 0.1 the output-disturbance sensitivity at DC is "
+        "1 / (1 + 0.1): the suppression is 1 - 1/1.1 = 9.09 %, below the printed 'at least 10 %'.", rtol=0.0, atol=0.5,
+        note="printed to the nearest percent"),
+]
+
+
 #: Every printed value checked so far, in thesis order.
-PRINTED: tuple[PrintedValue, ...] = tuple(_CH3 + _CH4 + _CH5 + _TABLE1 + _TABLE2)
+PRINTED: tuple[PrintedValue, ...] = tuple(_CH3 + _CH4 + _CH5 + _CH6_9 + _TABLE1 + _TABLE2)
 
 
 def printed_by_key() -> dict[str, PrintedValue]:

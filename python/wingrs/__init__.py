@@ -9,6 +9,7 @@ from ._core import __version__
 from .closedloop import (
     ClosedLoop,
     Compensator,
+    DynamicController,
     StaticController,
     close_loop,
     conventional,
@@ -47,6 +48,7 @@ from .simulate import (
     step_response,
     time_grid,
 )
+from .sweep import sweep
 
 __all__ = [
     "__version__",
@@ -60,6 +62,7 @@ __all__ = [
     "damping",
     "Compensator",
     "StaticController",
+    "DynamicController",
     "ClosedLoop",
     "close_loop",
     "open_loop",
@@ -90,4 +93,5 @@ __all__ = [
     "ConvergenceError",
     "InternalError",
     "SimulationWarning",
+    "sweep",
 ]

@@ -64,6 +64,58 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 1 if counts.get("unexplained") else 0
 
 
+def _sweep_designs(names: list[str]) -> dict[str, object]:
+    import numpy as np
+
+    from .design import design_wing, notch_compensator, nyquist_design
+    from .design.lqg import dc_suppression, lqg_for_suppression
+    from .model import WingModel
+
+    wing = WingModel.frazer()
+    le = design_wing(wing, 0.0, x=6.0, b0=1.0, notch=notch_compensator(wing), Ss=[[1, 0.1], [0.1, 1]], F=0.55)
+    out: dict[str, object] = {}
+    for name in names:
+        if name == "least-effort":
+            out[name] = le
+        elif name == "nyquist-array":
+            out[name] = nyquist_design(model=wing)
+        elif name == "lqg":
+            target = float(np.mean(dc_suppression(le.closed_loop(0.0))))
+            out[name] = lqg_for_suppression(target, wing, Ss=le.Ss)
+    return out
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .simulate import WhiteNoise
+    from .sweep import sweep
+
+    designs = _sweep_designs(args.designs)
+    noise = WhiteNoise({"delta[0]": args.std, "delta[1]": args.std}, hold=args.hold)
+    client = None
+    if args.backend == "dask":
+        from dask.distributed import Client
+
+        client = Client(args.scheduler) if args.scheduler else Client()
+    try:
+        df = sweep(designs, args.velocities, runs=args.runs, t_end=args.t_end, dt=args.dt, disturbance=noise,
+                   seed=args.seed, backend=args.backend, client=client, reduced=not args.full,
+                   placement=args.placement, progress=not args.quiet)
+    finally:
+        if client is not None:
+            client.close()
+    out = Path(args.out)
+    if out.suffix == ".parquet":
+        df.to_parquet(out, index=False)
+    else:
+        df.to_csv(out, index=False)
+    if not args.quiet:
+        print(df.to_string(index=False))
+    print(f"wrote {len(df)} rows to {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wingrs`` command."""
     parser = argparse.ArgumentParser(prog="wingrs", description=__doc__)
@@ -84,6 +136,24 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--format", choices=("html", "md"), default="html", help="report format (default html)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=_cmd_reproduce)
+
+    w = sub.add_parser("sweep", help="Monte Carlo sweep of designs x speeds, written as CSV or Parquet")
+    w.add_argument("--designs", nargs="+", choices=("least-effort", "nyquist-array", "lqg"),
+                   default=["least-effort", "nyquist-array", "lqg"])
+    w.add_argument("--velocities", type=float, nargs="+", default=[0.0, 10.0, 20.0, 30.0, 40.0])
+    w.add_argument("--runs", type=int, default=1000)
+    w.add_argument("--t-end", type=float, default=10.0)
+    w.add_argument("--dt", type=float, default=1e-3)
+    w.add_argument("--std", type=float, default=1.0, help="disturbance standard deviation (default 1)")
+    w.add_argument("--hold", type=float, default=0.01, help="disturbance hold time in s (default 0.01)")
+    w.add_argument("--placement", choices=("output", "force"), default="output")
+    w.add_argument("--full", action="store_true", help="simulate the full plant (default: reduced)")
+    w.add_argument("--seed", type=int, default=0)
+    w.add_argument("--backend", choices=("local", "dask"), default="local")
+    w.add_argument("--scheduler", default=None, help="dask scheduler address (default: a local cluster)")
+    w.add_argument("--out", default="sweep.csv", help="output file, .csv or .parquet (default sweep.csv)")
+    w.add_argument("--quiet", action="store_true")
+    w.set_defaults(func=_cmd_sweep)
 
     b = sub.add_parser("bench", help="benchmark W1 against scipy, python-control and numpy")
     b.add_argument("--runs", type=int, default=10_000, help="runs for wingrs (default 10000)")

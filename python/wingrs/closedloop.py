@@ -35,6 +35,7 @@ from .poly import trim_leading
 __all__ = [
     "Compensator",
     "StaticController",
+    "DynamicController",
     "ClosedLoop",
     "open_loop",
     "inner_loop",
@@ -259,7 +260,7 @@ class ClosedLoop:
         ``f`` and extras. States: plant states, then compensator states.
     plant : StateSpace
         The open-loop plant (inputs forces, outputs deflections).
-    controller : StaticController
+    controller : StaticController or DynamicController
         The control law.
     compensator : Compensator or None
         Series compensator on every channel.
@@ -269,7 +270,7 @@ class ClosedLoop:
 
     system: StateSpace
     plant: StateSpace
-    controller: StaticController
+    controller: StaticController | DynamicController
     compensator: Compensator | None
     disturbance: str
 
@@ -308,17 +309,62 @@ class ClosedLoop:
         return self.system.to_control()
 
 
-def close_loop(plant: StateSpace, controller: StaticController, *, compensator: Compensator | None = None,
-               disturbance: str = "output", extra_outputs: Mapping[str, Any] | None = None) -> ClosedLoop:
-    """Close a plant with a static controller (and a series compensator).
+@dataclass(frozen=True)
+class DynamicController:
+    """A linear dynamic control law ``xk' = A xk + Br r + By y``, ``u = C xk + Dr r + Dy y``.
+
+    Attributes
+    ----------
+    A, Br, By, C, Dr, Dy : ndarray
+        Controller matrices (``nk`` states, ``n_ref`` references, m measurements and m outputs).
+    references : list of str
+        Names of the reference inputs.
+    structure : str
+        Which design built it.
+    params : dict
+        What it was built from.
+    """
+
+    A: np.ndarray
+    Br: np.ndarray
+    By: np.ndarray
+    C: np.ndarray
+    Dr: np.ndarray
+    Dy: np.ndarray
+    references: list[str]
+    structure: str = "dynamic"
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        nk = np.asarray(self.A).shape[0]
+        m = np.asarray(self.C).shape[0]
+        for name, shape in (("A", (nk, nk)), ("By", (nk, m)), ("C", (m, nk)), ("Dy", (m, m))):
+            arr = np.asarray(getattr(self, name), dtype=float).reshape(shape)
+            object.__setattr__(self, name, arr)
+        nr = len(self.references)
+        object.__setattr__(self, "Br", np.asarray(self.Br, dtype=float).reshape(nk, nr))
+        object.__setattr__(self, "Dr", np.asarray(self.Dr, dtype=float).reshape(m, nr))
+
+    @classmethod
+    def from_static(cls, ctrl: StaticController) -> DynamicController:
+        """The static law ``u = Kr r - Ky y`` as a controller without states."""
+        m, nr = ctrl.Kr.shape
+        return cls(np.zeros((0, 0)), np.zeros((0, nr)), np.zeros((0, m)), np.zeros((m, 0)), ctrl.Kr, -ctrl.Ky,
+                   list(ctrl.references), ctrl.structure, dict(ctrl.params))
+
+
+def close_loop(plant: StateSpace, controller: StaticController | DynamicController, *,
+               compensator: Compensator | None = None, disturbance: str = "output",
+               extra_outputs: Mapping[str, Any] | None = None) -> ClosedLoop:
+    """Close a plant with a controller (and a series compensator).
 
     Parameters
     ----------
     plant : StateSpace
         Plant from forces ``f`` to deflections ``y`` (m inputs, m outputs), e.g.
         :meth:`wingrs.WingModel.state_space` (full or reduced, any speed).
-    controller : StaticController
-        ``u = Kr r - Ky y``.
+    controller : StaticController or DynamicController
+        ``u = Kr r - Ky y``, or a dynamic law on ``r`` and ``y``.
     compensator : Compensator, optional
         ``f = C(s) u`` on every channel.
     disturbance : {"output", "force"}, optional
@@ -329,24 +375,29 @@ def close_loop(plant: StateSpace, controller: StaticController, *, compensator: 
     Returns
     -------
     ClosedLoop
+        States: plant, compensator, then controller states.
 
     Raises
     ------
     DesignError
-        If the loop is algebraically ill-posed (``I + Dp Dc Ky`` singular).
+        If the loop is algebraically ill-posed (``I - Dp Dc Dy`` singular).
     """
     if not isinstance(plant, StateSpace):
         raise InputError(f"`plant` must be a wingrs.StateSpace; got {type(plant).__name__}")
-    if not isinstance(controller, StaticController):
-        raise InputError(f"`controller` must be a StaticController; got {type(controller).__name__}")
+    if isinstance(controller, StaticController):
+        K = DynamicController.from_static(controller)
+    elif isinstance(controller, DynamicController):
+        K = controller
+    else:
+        raise InputError(f"`controller` must be a StaticController or DynamicController; got "
+                         f"{type(controller).__name__}")
     if disturbance not in ("output", "force"):
         raise InputError(f"`disturbance` must be 'output' or 'force'; got {disturbance!r}")
     m = plant.ninputs
     if plant.noutputs != m:
         raise InputError(f"the plant must be square (m inputs, m outputs); got {plant.noutputs} x {m}")
-    Kr, Ky = controller.Kr, controller.Ky
-    if Kr.shape[0] != m or Ky.shape != (m, m):
-        raise InputError(f"controller gains do not fit an {m}-channel plant: Kr {Kr.shape}, Ky {Ky.shape}")
+    if K.C.shape[0] != m or K.Dy.shape != (m, m) or K.By.shape[1] != m:
+        raise InputError(f"controller does not fit an {m}-channel plant: Dr {K.Dr.shape}, Dy {K.Dy.shape}")
     Ap, Bp, Cp, Dp = plant.A, plant.B, plant.C, plant.D
     npl = Ap.shape[0]
     if compensator is not None:
@@ -355,23 +406,24 @@ def close_loop(plant: StateSpace, controller: StaticController, *, compensator: 
                           float(d[0, 0]) * np.eye(m))
     else:
         Ac, Bc, Cc, Dc = np.zeros((0, 0)), np.zeros((0, m)), np.zeros((m, 0)), np.eye(m)
-    nc = Ac.shape[0]
-    n = npl + nc
+    nc, nk = Ac.shape[0], K.A.shape[0]
+    n = npl + nc + nk
     Ef = np.eye(m) if disturbance == "force" else np.zeros((m, m))
     Eo = np.eye(m) - Ef
-    Lmat = np.eye(m) + Dp @ Dc @ Ky
+    Lmat = np.eye(m) - Dp @ Dc @ K.Dy
     if np.linalg.cond(Lmat) > 1e12:
-        raise DesignError("the loop is algebraically ill-posed: I + Dp Dc Ky is singular")
+        raise DesignError("the loop is algebraically ill-posed: I - Dp Dc Dy (I + Dp Dc Ky) is singular")
     L = np.linalg.inv(Lmat)
-    Px = np.hstack([np.eye(npl), np.zeros((npl, nc))])
-    Xc = np.hstack([np.zeros((nc, npl)), np.eye(nc)])
-    Yx = L @ (Cp @ Px + Dp @ Cc @ Xc)
-    Yr = L @ (Dp @ Dc @ Kr)
+    eye = np.eye(n)
+    Px, Xc, Xk = eye[:npl], eye[npl:npl + nc], eye[npl + nc:]
+    Yx = L @ (Cp @ Px + Dp @ Cc @ Xc + Dp @ Dc @ K.C @ Xk)
+    Yr = L @ (Dp @ Dc @ K.Dr)
     Yd = L @ (Dp @ Ef + Eo)
-    Ux, Ur, Ud = -Ky @ Yx, Kr - Ky @ Yr, -Ky @ Yd
+    Ux, Ur, Ud = K.C @ Xk + K.Dy @ Yx, K.Dr + K.Dy @ Yr, K.Dy @ Yd
     Fx, Fr, Fd = Cc @ Xc + Dc @ Ux, Dc @ Ur, Dc @ Ud
-    A = np.vstack([Ap @ Px + Bp @ Fx, Ac @ Xc + Bc @ Ux])
-    B = np.vstack([np.hstack([Bp @ Fr, Bp @ (Fd + Ef)]), np.hstack([Bc @ Ur, Bc @ Ud])])
+    A = np.vstack([Ap @ Px + Bp @ Fx, Ac @ Xc + Bc @ Ux, K.A @ Xk + K.By @ Yx])
+    B = np.vstack([np.hstack([Bp @ Fr, Bp @ (Fd + Ef)]), np.hstack([Bc @ Ur, Bc @ Ud]),
+                   np.hstack([K.Br + K.By @ Yr, K.By @ Yd])])
     rows_C = [Yx, Ux, Fx]
     rows_D = [np.hstack([Yr, Yd]), np.hstack([Ur, Ud]), np.hstack([Fr, Fd])]
     outputs = [f"y[{i}]" for i in range(m)] + [f"u[{i}]" for i in range(m)] + [f"f[{i}]" for i in range(m)]
@@ -382,7 +434,9 @@ def close_loop(plant: StateSpace, controller: StaticController, *, compensator: 
         outputs.append(name)
     C = np.vstack(rows_C)
     D = np.vstack(rows_D)
-    inputs = list(controller.references) + [f"delta[{i}]" for i in range(m)]
-    states = list(plant.states) + [f"c{i}[{k}]" for i in range(m) for k in range(nc // m if m else 0)]
-    sysm = StateSpace(A, B, C, D, inputs=inputs, outputs=outputs, states=states[:n])
+    inputs = list(K.references) + [f"delta[{i}]" for i in range(m)]
+    per = nc // m if m else 0
+    states = (list(plant.states) + [f"c{i}[{k}]" for i in range(m) for k in range(per)]
+              + [f"k[{j}]" for j in range(nk)])
+    sysm = StateSpace(A, B, C, D, inputs=inputs, outputs=outputs, states=states)
     return ClosedLoop(sysm, plant, controller, compensator, disturbance)

@@ -207,7 +207,7 @@ def _slug(text: str) -> str:
 def reproduce(out_dir: str | Path = "wingrs-report", runs: int = 2000, seed: int = 0, fmt: str = "html",
               progress: bool = True, disturbance: DisturbanceModel | None = None,
               extra: Callable[[ReproductionData], list[tuple[str, str, list[Any]]]] | None = None,
-              timestamp: bool = True) -> ReproductionReport:
+              beyond: bool = True, timestamp: bool = True) -> ReproductionReport:
     """Regenerate the thesis figure by figure and write the report.
 
     Parameters
@@ -226,6 +226,9 @@ def reproduce(out_dir: str | Path = "wingrs-report", runs: int = 2000, seed: int
         Random disturbance of the energy figures.
     extra : callable, optional
         Adds sections after the thesis chapters: returns ``(title, text, figure_specs)`` tuples.
+    beyond : bool, optional
+        Add the chapter beyond the thesis (flutter boundary of each design, gain scheduling,
+        LQG baseline, hidden modes, force disturbances, sweeps), with ``runs // 4`` runs per cell.
     timestamp : bool, optional
         Put the generation time in the report header (the only non-deterministic content).
 
@@ -260,6 +263,11 @@ def reproduce(out_dir: str | Path = "wingrs-report", runs: int = 2000, seed: int
         bar.update(1)
     specs = figure_specs(data)
     extras = extra(data) if extra is not None else []
+    if beyond:
+        from .beyond import beyond_sections
+
+        say("beyond the thesis")
+        extras = beyond_sections(data, runs=max(50, runs // 4), seed=seed) + extras
     figures: dict[str, Path] = {}
     pngs: dict[str, bytes] = {}
     say("figures")

@@ -1,0 +1,190 @@
+"""Closed-loop stability against speed: flutter speed of a design, hidden modes.
+
+A design is fixed at its design speed while the plant varies with the air
+speed ``v`` (or, for gain scheduling, is redesigned at every ``v``). The
+closed-loop flutter speed is the lowest ``v`` at which some closed-loop pole
+crosses into the right half plane; it is found by scanning the largest real
+part of the closed-loop poles and refining the first sign change by Brent's
+method.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ._validation import as_int, as_positive
+from .closedloop import ClosedLoop
+from .errors import DesignError, InputError
+from .lti import StateSpace, damping
+from .model import PoleSweep, StabilityBoundary
+
+__all__ = ["closed_loop_flutter", "closed_loop_poles", "Mode", "modal_analysis", "hidden_modes"]
+
+
+def _matrix(build: Callable[[float], Any], v: float) -> np.ndarray:
+    sys = build(v)
+    if isinstance(sys, ClosedLoop):
+        return sys.system.A
+    if isinstance(sys, StateSpace):
+        return sys.A
+    if isinstance(sys, np.ndarray):
+        return sys
+    raise InputError(f"`build(v)` must return a ClosedLoop, StateSpace or state matrix; got {type(sys).__name__}")
+
+
+def _max_real(build: Callable[[float], Any], v: float) -> tuple[float, float]:
+    try:
+        p = np.linalg.eigvals(_matrix(build, v))
+    except DesignError:
+        return np.inf, 0.0  # the design does not exist at this speed: treat as unstable
+    k = int(np.argmax(p.real))
+    return float(p.real[k]), float(abs(p.imag[k]))
+
+
+def closed_loop_flutter(build: Callable[[float], Any], v_max: float, *, v_min: float = 0.0, scan: int = 400,
+                        rtol: float = 1e-9, kind: str = "closed-loop flutter") -> StabilityBoundary:
+    """The lowest speed in ``[v_min, v_max]`` at which ``build(v)`` has a pole in the right half plane.
+
+    Parameters
+    ----------
+    build : callable
+        ``build(v)`` returns the closed loop (:class:`ClosedLoop`, :class:`StateSpace` or a
+        state matrix) at speed ``v``; it may raise :class:`DesignError` where no design exists.
+    v_max : float
+        Upper end of the search.
+    v_min : float, optional
+        Lower end (the loop must be stable there).
+    scan : int, optional
+        Scan intervals before root finding.
+    rtol : float, optional
+        Relative tolerance on the speed.
+    kind : str, optional
+        Label of the result.
+
+    Returns
+    -------
+    StabilityBoundary
+        ``frequency`` is the imaginary part of the crossing pole (0 for a real pole).
+    """
+    from scipy.optimize import brentq
+
+    vmax = as_positive(v_max, "v_max")
+    vmin = as_positive(v_min, "v_min", allow_zero=True)
+    if vmin >= vmax:
+        raise InputError("`v_min` must be below `v_max`")
+    n = as_int(scan, "scan", minimum=2)
+    g0, _ = _max_real(build, vmin)
+    if g0 >= 0:
+        return StabilityBoundary(kind, None, None, vmax, f"the closed loop is already unstable at v = {vmin:g} "
+                                 f"(largest real part {g0:.4g})")
+    vs = np.linspace(vmin, vmax, n + 1)
+    prev = vmin
+    for v in vs[1:]:
+        g, _ = _max_real(build, v)
+        if g >= 0:
+            if not np.isfinite(g):  # design breaks down: bisect on existence/stability
+                lo, hi = prev, v
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    if _max_real(build, mid)[0] >= 0:
+                        hi = mid
+                    else:
+                        lo = mid
+                    if hi - lo <= rtol * hi:
+                        break
+                return StabilityBoundary(kind, float(hi), float(_max_real(build, lo)[1]), vmax)
+            root = brentq(lambda x: _max_real(build, x)[0], prev, v, xtol=rtol * v, rtol=4 * np.finfo(float).eps)
+            return StabilityBoundary(kind, float(root), _max_real(build, root)[1], vmax)
+        prev = v
+    return StabilityBoundary(kind, None, None, vmax, f"every closed-loop pole stays in the left half plane for "
+                             f"{vmin:g} <= v <= {vmax:g}")
+
+
+def closed_loop_poles(build: Callable[[float], Any], velocities: Any) -> PoleSweep:
+    """Closed-loop poles at several speeds (rows padded with NaN if the state count changes)."""
+    vs = np.asarray(velocities, dtype=float)
+    rows = [np.sort_complex(np.linalg.eigvals(_matrix(build, v))) for v in vs]
+    width = max(r.size for r in rows)
+    out = np.full((vs.size, width), np.nan + 0j)
+    for i, r in enumerate(rows):
+        out[i, : r.size] = r
+    return PoleSweep(vs, out)
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One closed-loop mode and how visible it is.
+
+    Attributes
+    ----------
+    pole : complex
+    wn, zeta : float
+        Natural frequency and damping ratio.
+    controllability : dict
+        Input group -> ``|w^H B| / (|w| |B|)`` (0: uncontrollable from that group).
+    observability : float
+        ``|C_y v| / (|C_y| |v|)`` from the deflections (0: unobservable).
+    """
+
+    pole: complex
+    wn: float
+    zeta: float
+    controllability: dict[str, float]
+    observability: float
+
+    def hidden(self, tol: float = 1e-6) -> list[str]:
+        """Input groups from which this mode is (nearly) uncontrollable, and 'y' if unobservable."""
+        out = [g for g, c in self.controllability.items() if c < tol]
+        if self.observability < tol:
+            out.append("y")
+        return out
+
+
+def modal_analysis(output_loop: ClosedLoop, force_loop: ClosedLoop | None = None) -> list[Mode]:
+    """Controllability of every closed-loop mode from the references and disturbances, observability from y.
+
+    Parameters
+    ----------
+    output_loop : ClosedLoop
+        The loop with output disturbances.
+    force_loop : ClosedLoop, optional
+        The same loop with force disturbances (same state matrix), to measure how force
+        disturbances excite each mode.
+
+    Returns
+    -------
+    list of Mode
+        Sorted by damping ratio (least damped first).
+    """
+    sysm = output_loop.system
+    A = sysm.A
+    lam, V = np.linalg.eig(A)
+    W = np.linalg.inv(V)  # rows: left eigenvectors (w_i^H V = e_i)
+    groups = {"references": [sysm.input_index(r) for r in output_loop.controller.references],
+              "output disturbances": [sysm.input_index(d) for d in output_loop.delta_labels]}
+    Bs = {g: sysm.B[:, idx] for g, idx in groups.items()}
+    if force_loop is not None:
+        if force_loop.system.A.shape != A.shape or not np.allclose(force_loop.system.A, A):
+            raise InputError("`force_loop` must be the same loop with force disturbances")
+        fs = force_loop.system
+        Bs["force disturbances"] = fs.B[:, [fs.input_index(d) for d in force_loop.delta_labels]]
+    Cy = sysm.C[[sysm.output_index(o) for o in output_loop.y_labels]]
+    modes = []
+    wn, zeta = damping(lam)
+    for i in range(lam.size):
+        w = W[i]
+        v = V[:, i]
+        ctr = {g: float(np.linalg.norm(w @ B) / (np.linalg.norm(w) * max(np.linalg.norm(B), 1e-300)))
+               for g, B in Bs.items()}
+        obs = float(np.linalg.norm(Cy @ v) / (np.linalg.norm(Cy) * np.linalg.norm(v)))
+        modes.append(Mode(complex(lam[i]), float(wn[i]), float(zeta[i]), ctr, obs))
+    return sorted(modes, key=lambda md: (md.zeta, -md.pole.imag))
+
+
+def hidden_modes(output_loop: ClosedLoop, force_loop: ClosedLoop | None = None, tol: float = 1e-6) -> list[Mode]:
+    """The modes of :func:`modal_analysis` hidden from some input group or from y (upper half plane)."""
+    return [md for md in modal_analysis(output_loop, force_loop) if md.hidden(tol) and md.pole.imag >= 0]

@@ -105,7 +105,15 @@ def closed_loop_flutter(build: Callable[[float], Any], v_max: float, *, v_min: f
 
 
 def closed_loop_poles(build: Callable[[float], Any], velocities: Any) -> PoleSweep:
-    """Closed-loop poles at several speeds (rows padded with NaN if the state count changes)."""
+    """Closed-loop poles at several speeds (rows padded with NaN if the state count changes).
+
+    Parameters
+    ----------
+    build : callable
+        ``build(v)`` returns the closed loop at speed ``v``.
+    velocities : array_like
+        Speeds.
+    """
     vs = np.asarray(velocities, dtype=float)
     rows = [np.sort_complex(np.linalg.eigvals(_matrix(build, v))) for v in vs]
     width = max(r.size for r in rows)
@@ -137,7 +145,13 @@ class Mode:
     observability: float
 
     def hidden(self, tol: float = 1e-6) -> list[str]:
-        """Input groups from which this mode is (nearly) uncontrollable, and 'y' if unobservable."""
+        """Input groups from which this mode is (nearly) uncontrollable, and 'y' if unobservable.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Threshold below which a measure counts as zero.
+        """
         out = [g for g, c in self.controllability.items() if c < tol]
         if self.observability < tol:
             out.append("y")
@@ -186,5 +200,15 @@ def modal_analysis(output_loop: ClosedLoop, force_loop: ClosedLoop | None = None
 
 
 def hidden_modes(output_loop: ClosedLoop, force_loop: ClosedLoop | None = None, tol: float = 1e-6) -> list[Mode]:
-    """The modes of :func:`modal_analysis` hidden from some input group or from y (upper half plane)."""
+    """The modes of :func:`modal_analysis` hidden from some input group or from y (upper half plane).
+
+    Parameters
+    ----------
+    output_loop : ClosedLoop
+        The loop with output disturbances.
+    force_loop : ClosedLoop, optional
+        The same loop with force disturbances.
+    tol : float, optional
+        Threshold below which a measure counts as zero.
+    """
     return [md for md in modal_analysis(output_loop, force_loop) if md.hidden(tol) and md.pole.imag >= 0]

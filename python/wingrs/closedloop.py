@@ -283,7 +283,15 @@ class ClosedLoop:
         return self.system.is_stable()
 
     def dcgain(self, outputs: Sequence[str] | None = None, inputs: Sequence[str] | None = None) -> np.ndarray:
-        """Steady-state gain between chosen inputs and outputs (default: y from references)."""
+        """Steady-state gain between chosen inputs and outputs (default: y from references).
+
+        Parameters
+        ----------
+        outputs : sequence of str, optional
+            Output names (default: the deflections).
+        inputs : sequence of str, optional
+            Input names (default: the references).
+        """
         G = self.system.dcgain()
         outs = [self.system.output_index(o) for o in (outputs or self.y_labels)]
         ins = [self.system.input_index(i) for i in (inputs or self.controller.references)]

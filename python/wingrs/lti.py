@@ -119,7 +119,13 @@ class TransferMatrix:
         return out[0] if np.ndim(s) == 0 else out
 
     def frequency_response(self, omega: Any) -> np.ndarray:
-        """``G(j omega)`` for real frequencies (rad/s), shape (len(omega), p, m)."""
+        """``G(j omega)`` for real frequencies (rad/s), shape (len(omega), p, m).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s.
+        """
         w = as_real_array(np.atleast_1d(omega), "omega", ndim=1)
         return self(1j * w)
 
@@ -200,7 +206,15 @@ class TransferMatrix:
                 for i in range(p)]
 
     def entry_str(self, i: int, j: int, digits: int = 6) -> str:
-        """Readable numerator of entry (i, j)."""
+        """Readable numerator of entry (i, j).
+
+        Parameters
+        ----------
+        i, j : int
+            Entry (row, column).
+        digits : int, optional
+            Significant digits.
+        """
         return poly_to_str(trim_leading(self._num[i, j]), digits=digits)
 
     def __repr__(self) -> str:
@@ -312,14 +326,26 @@ class StateSpace:
         return signal.StateSpace(self.A, self.B, self.C, self.D)
 
     def output_index(self, name: str) -> int:
-        """Index of an output by name."""
+        """Index of an output by name.
+
+        Parameters
+        ----------
+        name : str
+            Output name.
+        """
         try:
             return self.outputs.index(name)
         except ValueError:
             raise InputError(f"no output named {name!r}; outputs are {self.outputs}") from None
 
     def input_index(self, name: str) -> int:
-        """Index of an input by name."""
+        """Index of an input by name.
+
+        Parameters
+        ----------
+        name : str
+            Input name.
+        """
         try:
             return self.inputs.index(name)
         except ValueError:

@@ -114,7 +114,13 @@ class OpenLoopAnalysis:
     divergence: StabilityBoundary
 
     def speed_report(self, v: float) -> dict[str, Any]:
-        """Determinant, numerators, poles and damping at one speed, as plain data."""
+        """Determinant, numerators, poles and damping at one speed, as plain data.
+
+        Parameters
+        ----------
+        v : float
+            Air speed.
+        """
         d = self.model.determinant(v)
         full = self.model.numerator(v)
         red = self.model.numerator(v, reduced=True)
@@ -372,7 +378,13 @@ class WingModel:
                           outputs=[f"q[{i}]" for i in range(m)], states=states)
 
     def state_matrix(self, v: float) -> np.ndarray:
-        """The 2m x 2m first-order state matrix of the full model at speed ``v``."""
+        """The 2m x 2m first-order state matrix of the full model at speed ``v``.
+
+        Parameters
+        ----------
+        v : float
+            Air speed (>= 0).
+        """
         return self._core.state_matrix(as_speed(v))
 
     def poles(self, v: float) -> np.ndarray:

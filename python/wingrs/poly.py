@@ -26,7 +26,15 @@ def _as_poly_array(p: Any, name: str) -> np.ndarray:
 
 
 def trim_leading(c: np.ndarray, rtol: float = 0.0) -> np.ndarray:
-    """Drop leading (highest-power) coefficients that are zero (or below ``rtol * max``)."""
+    """Drop leading (highest-power) coefficients that are zero (or below ``rtol * max``).
+
+    Parameters
+    ----------
+    c : array_like
+        Coefficients, highest power first.
+    rtol : float, optional
+        Relative threshold for a coefficient to count as zero.
+    """
     c = np.asarray(c, dtype=float)
     if c.size == 0:
         return np.zeros(1)
@@ -36,7 +44,17 @@ def trim_leading(c: np.ndarray, rtol: float = 0.0) -> np.ndarray:
 
 
 def poly_to_str(c: np.ndarray, var: str = "s", digits: int = 6) -> str:
-    """Readable text for coefficients ordered highest power first."""
+    """Readable text for coefficients ordered highest power first.
+
+    Parameters
+    ----------
+    c : array_like
+        Coefficients, highest power first.
+    var : str, optional
+        Name of the variable.
+    digits : int, optional
+        Significant digits.
+    """
     c = np.asarray(c, dtype=float)
     deg = c.size - 1
     terms: list[str] = []
@@ -73,7 +91,7 @@ class PolyMatrix:
     >>> from wingrs.poly import PolyMatrix
     >>> P = PolyMatrix(np.array([[[1.0, 2.0], [0.0, 1.0]], [[0.0, 3.0], [1.0, 0.0]]]))
     >>> P.det()
-    array([ 1.,  0., -3.])
+    array([ 1.,  2., -3.])
     """
 
     def __init__(self, coeffs: Any) -> None:
@@ -139,7 +157,13 @@ class PolyMatrix:
         return self + PolyMatrix(-other._c)
 
     def truncate(self, degree: int) -> PolyMatrix:
-        """Keep only the terms of power ``<= degree`` (the thesis's numerator reduction)."""
+        """Keep only the terms of power ``<= degree`` (the thesis's numerator reduction).
+
+        Parameters
+        ----------
+        degree : int
+            Highest power kept (>= 0).
+        """
         L = self._c.shape[2]
         if degree < 0:
             raise InputError(f"`degree` must be >= 0; got {degree}")
@@ -147,7 +171,15 @@ class PolyMatrix:
         return PolyMatrix(self._c[:, :, L - keep:])
 
     def to_str(self, var: str = "s", digits: int = 6) -> list[list[str]]:
-        """Entries as readable strings."""
+        """Entries as readable strings.
+
+        Parameters
+        ----------
+        var : str, optional
+            Name of the variable.
+        digits : int, optional
+            Significant digits.
+        """
         return [[poly_to_str(trim_leading(self._c[i, j]), var, digits) for j in range(self.size)]
                 for i in range(self.size)]
 

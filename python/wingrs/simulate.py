@@ -126,7 +126,13 @@ class TrajectoryResult:
         return int(self.outputs.shape[1])
 
     def output(self, name: str | int) -> np.ndarray:
-        """Samples of one output, shape (runs, T)."""
+        """Samples of one output, shape (runs, T).
+
+        Parameters
+        ----------
+        name : str or int
+            Output name or index.
+        """
         return self.outputs[_label_index(self.output_labels, name, "output")]
 
     def plot(self, ax: Any = None, outputs: Sequence[str] | None = None, trace: int = 0, **kwargs: Any) -> Any:
@@ -253,7 +259,15 @@ class SummaryResult:
         return float(e.mean()), float(stats.norm.ppf(0.5 + level / 2) * se)
 
     def stat(self, name: str | int, kind: str = "rms") -> np.ndarray:
-        """RMS or peak of one statistics output, shape (runs,)."""
+        """RMS or peak of one statistics output, shape (runs,).
+
+        Parameters
+        ----------
+        name : str or int
+            Statistics output.
+        kind : {"rms", "peak"}, optional
+            Which statistic.
+        """
         arr = {"rms": self.rms, "peak": self.peak}.get(kind)
         if arr is None:
             raise InputError(f"`kind` must be 'rms' or 'peak'; got {kind!r}")
@@ -655,7 +669,15 @@ class StepResponse:
     input_labels: list[str] = field(default_factory=list)
 
     def response(self, output: str | int, input: str | int) -> np.ndarray:
-        """One response, shape (T,)."""
+        """One response, shape (T,).
+
+        Parameters
+        ----------
+        output : str or int
+            Output name or index.
+        input : str or int
+            Stepped input name or index.
+        """
         i = _label_index(self.output_labels, output, "output")
         j = _label_index(self.input_labels, input, "input")
         return self.outputs[i, j]
@@ -748,7 +770,13 @@ class NoiseStream:
                                     as_int(first_run, "first_run", minimum=0, maximum=_MAX_SEED))
 
     def take(self, count: int) -> np.ndarray:
-        """The next ``count`` samples of every run: shape (runs, count, channels)."""
+        """The next ``count`` samples of every run: shape (runs, count, channels).
+
+        Parameters
+        ----------
+        count : int
+            Samples to produce (>= 0).
+        """
         return self._s.take(as_int(count, "count", minimum=0))
 
     @property

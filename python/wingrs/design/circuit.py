@@ -39,7 +39,15 @@ E_SERIES: dict[str, list[float]] = {
 
 
 def nearest_preferred(value: float, series: str = "E24") -> float:
-    """The preferred value of ``series`` nearest to ``value`` on a logarithmic scale."""
+    """The preferred value of ``series`` nearest to ``value`` on a logarithmic scale.
+
+    Parameters
+    ----------
+    value : float
+        Value to round (> 0).
+    series : {"E12", "E24", "E96"}, optional
+        Preferred-number series.
+    """
     if series not in E_SERIES:
         raise InputError(f"`series` must be one of {sorted(E_SERIES)}; got {series!r}")
     v = as_positive(value, "value")
@@ -88,7 +96,13 @@ class ActiveFilter:
         return self.R["R6"] / self.R["R7"]
 
     def formula_response(self, s: Any) -> np.ndarray:
-        """``E2/E1`` by equation 5.4."""
+        """``E2/E1`` by equation 5.4.
+
+        Parameters
+        ----------
+        s : complex or array_like
+            Evaluation points.
+        """
         a1, a2, b1, b2 = self.coefficients()
         s = np.asarray(s, dtype=complex)
         return -self.gain * (s**2 + b1 * s + b2) / (s**2 + a1 * s + a2)
@@ -131,7 +145,17 @@ class ActiveFilter:
 
 
 def filter_response(circuit: ActiveFilter, s: Any, opamp_gain: float | None = None) -> np.ndarray:
-    """Solve the circuit's modified nodal equations (see :meth:`ActiveFilter.nodal_response`)."""
+    """Solve the circuit's modified nodal equations (see :meth:`ActiveFilter.nodal_response`).
+
+    Parameters
+    ----------
+    circuit : ActiveFilter
+        Component values.
+    s : complex or array_like
+        Evaluation points.
+    opamp_gain : float, optional
+        Finite open-loop gain of every op-amp (default: ideal).
+    """
     pts = np.atleast_1d(np.asarray(s, dtype=complex))
     net = circuit.netlist()
     nodes = sorted({n for el in net for n in el[2:] if n != "0"})

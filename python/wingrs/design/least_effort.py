@@ -105,6 +105,17 @@ def q_matrix(plant: TransferMatrix, k: Any) -> np.ndarray:
 def inner_gains(plant: TransferMatrix, k: Any, x: float, b0: float) -> np.ndarray:
     """The feedback row ``h`` solving ``Q h = b0 [x; 1]`` (minimum norm for m >= 3).
 
+    Parameters
+    ----------
+    plant : TransferMatrix
+        Square plant with a first-degree numerator.
+    k : array_like, (m,)
+        Input direction ``[1, n, ...]``.
+    x : float
+        Controller zero at ``s = -x``.
+    b0 : float
+        Gain of ``b(s) = b0 (s + x)``.
+
     Raises
     ------
     DesignError
@@ -173,7 +184,13 @@ class EffortIndex:
             return np.where(d != 0, self.numerator(n) / np.where(d != 0, d, 1.0), np.inf)
 
     def derivative(self, n: Any) -> Any:
-        """``dJ/dn``."""
+        """``dJ/dn``.
+
+        Parameters
+        ----------
+        n : float or array_like
+            Gain ratios.
+        """
         n = np.asarray(n, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore"):
             return self.stationary(n) / self.det(n) ** 3
@@ -573,7 +590,17 @@ def _diag_f(F: Any, m: int) -> np.ndarray:
 
 
 def conventional_gains(P: Any, k: Any, h: Any, F: Any) -> tuple[np.ndarray, np.ndarray]:
-    """``K = P`` and ``H = P^-1 k h + F`` (equations 4.5 and 4.6)."""
+    """``K = P`` and ``H = P^-1 k h + F`` (equations 4.5 and 4.6).
+
+    Parameters
+    ----------
+    P : array_like, (m, m)
+        Outer-loop forward gain.
+    k, h : array_like, (m,)
+        Inner-loop gains.
+    F : float or array_like
+        Outer feedback gain(s) in ``[0, 1)``.
+    """
     Pm = as_matrix(P, "P")
     m = Pm.shape[0]
     if np.linalg.cond(Pm) > 1e12:
@@ -708,7 +735,13 @@ class LeastEffortDesign:
         return inner_loop(self.k, self.h)
 
     def dual_controller(self, rbar: bool = False) -> StaticController:
-        """``u = k (rbar - h y) + P (r - F y)``."""
+        """``u = k (rbar - h y) + P (r - F y)``.
+
+        Parameters
+        ----------
+        rbar : bool, optional
+            Also expose the inner-loop reference ``rbar`` as an input.
+        """
         return dual_loop(self.k, self.h, self.P, self.F, rbar=rbar)
 
     def conventional_controller(self) -> StaticController:
@@ -716,7 +749,15 @@ class LeastEffortDesign:
         return conventional(self.K, self.H)
 
     def distributed(self, alpha: float = 100.0, structure: str = "dual") -> DistributedGains:
-        """The gains distributed by ``alpha`` (figure 5.5 for ``"dual"``, 5.7 for ``"conventional"``)."""
+        """The gains distributed by ``alpha`` (figure 5.5 for ``"dual"``, 5.7 for ``"conventional"``).
+
+        Parameters
+        ----------
+        alpha : float, optional
+            The factor (the thesis: 100).
+        structure : {"dual", "conventional"}, optional
+            Which gains to distribute.
+        """
         if structure == "dual":
             return distribute_gains(self.P, self.F, alpha, self.k, self.h)
         if structure == "conventional":
@@ -724,7 +765,13 @@ class LeastEffortDesign:
         raise InputError(f"`structure` must be 'dual' or 'conventional'; got {structure!r}")
 
     def controller(self, structure: str = "dual") -> StaticController:
-        """The control law of a structure: ``"inner"``, ``"dual"`` or ``"conventional"``."""
+        """The control law of a structure: ``"inner"``, ``"dual"`` or ``"conventional"``.
+
+        Parameters
+        ----------
+        structure : {"inner", "dual", "conventional"}, optional
+            Which control law.
+        """
         table = {"inner": self.inner_controller, "dual": self.dual_controller,
                  "conventional": self.conventional_controller}
         if structure not in table:

@@ -156,7 +156,13 @@ def _dc(cl: ClosedLoop, which: str) -> np.ndarray:
 
 
 def dc_suppression(cl: ClosedLoop) -> np.ndarray:
-    """Steady-state suppression ``100 (1 - S_ii(0))`` of each output disturbance, in percent."""
+    """Steady-state suppression ``100 (1 - S_ii(0))`` of each output disturbance, in percent.
+
+    Parameters
+    ----------
+    cl : ClosedLoop
+        A stable closed loop.
+    """
     return 100.0 * (1.0 - np.diag(_dc(cl, "delta")))
 
 

@@ -181,11 +181,23 @@ class NyquistArray:
         return int(self.G.shape[1])
 
     def diagonal(self, i: int) -> np.ndarray:
-        """``q_ii(j omega)``."""
+        """``q_ii(j omega)``.
+
+        Parameters
+        ----------
+        i : int
+            Diagonal index.
+        """
         return self.G[:, i, i]
 
     def dominance(self, kind: str = "row") -> Dominance:
-        """Row or column dominance verdict with the worst frequency and margin."""
+        """Row or column dominance verdict with the worst frequency and margin.
+
+        Parameters
+        ----------
+        kind : {"row", "column"}, optional
+            Which bands.
+        """
         if kind not in ("row", "column"):
             raise InputError(f"`kind` must be 'row' or 'column'; got {kind!r}")
         r = self.row_ratio if kind == "row" else self.col_ratio

@@ -58,7 +58,13 @@ def _dc(data: ReproductionData, loop: str, outputs: list[str], inputs: list[str]
 
 
 def check_claims(data: ReproductionData) -> list[Claim]:
-    """Evaluate every claim (chapters 6-11) on the computed data."""
+    """Evaluate every claim (chapters 6-11) on the computed data.
+
+    Parameters
+    ----------
+    data : ReproductionData
+        The computed reproduction.
+    """
     claims: list[Claim] = []
     Y, R, D = ["y[0]", "y[1]"], ["r[0]", "r[1]"], ["delta[0]", "delta[1]"]
     c = data.cases

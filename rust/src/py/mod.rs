@@ -22,5 +22,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::step_map, m)?)?;
     m.add_function(wrap_pyfunction!(sim::generate_noise, m)?)?;
     m.add_function(wrap_pyfunction!(sim::engine_info, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::_debug_panic_in_pool, m)?)?;
     Ok(())
 }

@@ -423,6 +423,24 @@ impl NoiseStream {
     }
 }
 
+/// Deliberately panic inside a rayon worker while detached (tests check the panic becomes InternalError).
+#[pyfunction]
+pub fn _debug_panic_in_pool(py: Python<'_>, message: String) -> PyResult<usize> {
+    let total = u64::MAX; // force the threaded path
+    run_detached(py, total, None, Some(2), |_, pool| {
+        let work = || {
+            (0..64usize)
+                .into_par_iter()
+                .map(|i| if i == 37 { panic!("{}", message) } else { i })
+                .sum::<usize>()
+        };
+        Ok(match pool {
+            Some(p) => p.install(work),
+            None => work(),
+        })
+    })
+}
+
 /// What the engine uses on this machine.
 #[pyfunction]
 pub fn engine_info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {

@@ -1,0 +1,17 @@
+"""The examples in the docstrings run and print what they say."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+
+import numpy as np
+import pytest
+
+
+@pytest.mark.parametrize("name", ["wingrs.model", "wingrs.poly", "wingrs.lti", "wingrs.simulate"])
+def test_docstring_examples(name):
+    mod = importlib.import_module(name)
+    with np.printoptions(legacy=False):
+        res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert res.attempted > 0 and res.failed == 0

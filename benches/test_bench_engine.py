@@ -8,8 +8,9 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-import wingrs
 from scipy import signal
+
+import wingrs
 from wingrs.bench import _numpy_batch, w1_loop
 
 CL = w1_loop()

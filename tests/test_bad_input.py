@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 import wingrs
 from wingrs import InputError, InternalError, SingularMatrixError, WingrsError
 from wingrs.reference.thesis import FRAZER_MATRICES

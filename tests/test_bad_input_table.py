@@ -39,7 +39,8 @@ INF2 = np.array([[1.0, 0.0], [np.inf, 1.0]])
 
 # (id, call, expected exception type, message fragment)
 BAD = [
-    ("TransferMatrix nan num", lambda: TransferMatrix(np.full((2, 2, 2), np.nan), [1.0, 1.0]), InputError, "non-finite"),
+    ("TransferMatrix nan num", lambda: TransferMatrix(np.full((2, 2, 2), np.nan), [1.0, 1.0]), InputError,
+     "non-finite"),
     ("TransferMatrix empty den", lambda: TransferMatrix(np.ones((2, 2, 1)), []), InputError, "empty"),
     ("TransferMatrix zero den", lambda: TransferMatrix(np.ones((2, 2, 1)), [0.0, 0.0]), InputError, "zero"),
     ("TransferMatrix 2-D num", lambda: TransferMatrix(np.ones((2, 2)), [1.0]), InputError, "3-dimensional"),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 import wingrs
 from wingrs.analysis import closed_loop_flutter, hidden_modes, modal_analysis
 from wingrs.design import design_wing, notch_compensator, nyquist_design
@@ -139,6 +140,7 @@ def test_sweep_bad_input():
 
 def test_cli_sweep_csv_and_parquet(tmp_path):
     import pandas as pd
+
     from wingrs.cli import main
 
     out = tmp_path / "s.csv"

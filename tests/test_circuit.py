@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from wingrs import DesignError, InputError
 from wingrs.design import round_filter, synthesize_filter
 from wingrs.design.circuit import E_SERIES, nearest_preferred

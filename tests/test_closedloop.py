@@ -5,6 +5,7 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
+
 import wingrs
 from wingrs import DesignError, InputError
 

@@ -11,8 +11,9 @@ import control
 import numpy as np
 import pytest
 import scipy.linalg as sla
-import wingrs
 from scipy import signal as ssig
+
+import wingrs
 from wingrs import InputError, MemoryLimitError, SimulationWarning, StateSpace, Step, StepSizeError, WhiteNoise
 
 DT = 1e-3

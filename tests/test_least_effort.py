@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import wingrs
 from conftest import random_wing
 from scipy import optimize
+
+import wingrs
 from wingrs import DesignError, InputError
 from wingrs.design import (
     compensated_plant,

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg as sla
-import wingrs
 from conftest import assert_same_roots, impedance_numpy, random_wing
+
+import wingrs
 
 SPEEDS = [0.0, 5.0, 10.0, 15.0, 20.0]
 OMEGA = np.logspace(-1, 2.5, 200)  # 200 frequencies, rad/s

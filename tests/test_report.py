@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+
 from wingrs.cli import main
 from wingrs.reference.thesis import ERRATUM, NOT_REPRODUCIBLE, PRINTED, REPRODUCED
 from wingrs.report import reproduce

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from wingrs.reference.checks import computed_values, verdict_table
 from wingrs.reference.thesis import ERRATUM, PRINTED, REPRODUCED, printed_by_key
 
@@ -38,6 +39,7 @@ def test_chapter3_errata_present():
 def test_b12_slip_explains_printed_expansion():
     # Evidence for the recorded cause: with B12 = 0.8076 the expansion gives the printed values.
     import numpy as np
+
     import wingrs
     from wingrs.reference.thesis import FRAZER_MATRICES
 
@@ -55,6 +57,7 @@ def test_b12_slip_explains_printed_expansion():
 def test_evidence_for_chapter_4_and_5_causes():
     """Each recorded cause reproduces the printed numbers from the stated slip."""
     import numpy as np
+
     import wingrs
     from wingrs.design import compensated_plant, effort_index, notch_compensator
     from wingrs.reference.checks import CH4_B0, CH5_SS

@@ -28,7 +28,7 @@ def register(func: Callable[[WingModel], dict[str, float]]) -> Callable[[WingMod
 
 @register
 def _chapter3(model: WingModel) -> dict[str, float]:
-    out: dict[str, float] = {}
+    out: dict[str, float] = {"ch3/q max": 0.01 * 25.4, "ch3/f max": 100 * 4.4482216152605, "ch3/v max": 200 * 0.3048}
     T = model.determinant_table()  # T[i, j] multiplies s^i v^j
     names = {(4, 0): "s^4", (3, 0): "s^3", (2, 0): "s^2", (1, 0): "s^1", (0, 0): "s^0",
              (3, 1): "s^3 v", (2, 1): "s^2 v", (1, 1): "s v", (2, 2): "s^2 v^2",

@@ -122,7 +122,13 @@ def _t2_num(v: int, i: int, j: int, power: int, printed: float, expect: str = RE
     )
 
 
+_IMPERIAL = ("Frazer, Duncan & Collar's wing data are imperial; the printed scale values are unit conversions "
+             "(computed from the exact definitions 1 in = 25.4 mm, 1 lbf = 4.4482216152605 N, 1 ft = 0.3048 m).")
+
 _CH3: list[PrintedValue] = [
+    PrintedValue("ch3/q max", "Section 3.1", "deflection scale (100 %): 0.01 in in mm", 0.254, note=_IMPERIAL),
+    PrintedValue("ch3/f max", "Section 3.1", "force scale (100 %): 100 lbf in N", 444.8, note=_IMPERIAL),
+    PrintedValue("ch3/v max", "Section 3.1", "maximum air speed: 200 ft/s in m/s", 60.96, note=_IMPERIAL),
     # Equation 3.7: Delta(s, v) as a polynomial in s and v.
     PrintedValue("eq3.7/s^4", "Equation 3.7", "coefficient of s^4 in Delta(s, v)", 17.365),
     PrintedValue("eq3.7/s^3", "Equation 3.7", "coefficient of s^3", 238.86),

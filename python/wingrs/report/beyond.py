@@ -215,6 +215,23 @@ def beyond_sections(data: ReproductionData, runs: int = 500, seed: int = 0) -> l
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
 
+    def loci(fig: Any) -> None:
+        names = [k for k in b.pole_sweeps if k != "open loop"]
+        axes = fig.subplots(1, len(names), sharey=True)
+        for ax, name in zip(axes, names, strict=True):
+            sw = b.pole_sweeps[name]
+            vv = np.repeat(sw.velocities[:, None], sw.poles.shape[1], axis=1)
+            ok = np.isfinite(sw.poles.real)
+            sc = ax.scatter(sw.poles.real[ok], sw.poles.imag[ok], c=vv[ok], s=2, cmap="viridis")
+            ax.axvline(0, color="k", lw=0.8)
+            ax.set_xlim(-25, 5)
+            ax.set_ylim(-5, 45)
+            ax.set_title(name, fontsize="small")
+            ax.set_xlabel("real part (1/s)")
+            ax.grid(True, alpha=0.3)
+        axes[0].set_ylabel("imaginary part (rad/s)")
+        fig.colorbar(sc, ax=axes, label="air speed v")
+
     def trade(fig: Any) -> None:
         ax1, ax2 = fig.subplots(1, 2)
         opt = data.cases.ch5.n
@@ -243,7 +260,9 @@ def beyond_sections(data: ReproductionData, runs: int = 500, seed: int = 0) -> l
 
     figs = [FigureSpec("B.1", "Closed-loop flutter speed of each design", bars, (8.0, 5.0)),
             FigureSpec("B.2", "Largest real part of the closed-loop poles against speed (full plant)", poles),
-            FigureSpec("B.3", "Control energy against disturbance suppression across n and f", trade, (10.0, 4.0))]
+            FigureSpec("B.3", "Control energy against disturbance suppression across n and f", trade, (10.0, 4.0)),
+            FigureSpec("B.4", "Closed-loop poles against speed for each design (full plant, design fixed at v = 0)",
+                       loci, (12.0, 4.0))]
     unstable_f = sorted({t["f"] for t in b.tradeoff if not t["stable"] and t["n"] == data.cases.ch5.n})
     stable_pts = sorted([t for t in b.tradeoff if t["stable"] and t["n"] == data.cases.ch5.n], key=lambda t: t["f"])
     trade_text = (
@@ -252,8 +271,8 @@ def beyond_sections(data: ReproductionData, runs: int = 500, seed: int = 0) -> l
         + ", ".join(f"f = {t['f']:g}: {t['suppression']:.1f} %, E_u = {t['energy']:.3g}" for t in stable_pts[::3])
         + ". The inner-loop index E_4.10 is smallest at the minimisers of J (n = 0.3411 and -1.1991)."
         + (f" The loop is unstable for f >= {min(unstable_f):g}." if unstable_f else ""))
-    return [("Beyond the thesis: flutter boundary of each design", text1, figs[:2]),
+    return [("Beyond the thesis: flutter boundary of each design", text1, figs[:2] + figs[3:]),
             ("Beyond the thesis: hidden modes", text2, []),
             ("Beyond the thesis: output against force disturbances", text3, []),
             ("Beyond the thesis: sweep over speeds", text4, []),
-            ("Beyond the thesis: energy against suppression", trade_text, figs[2:])]
+            ("Beyond the thesis: energy against suppression", trade_text, figs[2:3])]

@@ -114,7 +114,9 @@ def closed_loop_poles(build: Callable[[float], Any], velocities: Any) -> PoleSwe
     velocities : array_like
         Speeds.
     """
-    vs = np.asarray(velocities, dtype=float)
+    from ._validation import as_speeds
+
+    vs = as_speeds(velocities)
     rows = [np.sort_complex(np.linalg.eigvals(_matrix(build, v))) for v in vs]
     width = max(r.size for r in rows)
     out = np.full((vs.size, width), np.nan + 0j)

@@ -344,14 +344,16 @@ class DynamicController:
     params: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        nk = np.asarray(self.A).shape[0]
-        m = np.asarray(self.C).shape[0]
-        for name, shape in (("A", (nk, nk)), ("By", (nk, m)), ("C", (m, nk)), ("Dy", (m, m))):
-            arr = np.asarray(getattr(self, name), dtype=float).reshape(shape)
-            object.__setattr__(self, name, arr)
+        A = as_real_array(self.A, "A", ndim=2, allow_empty=True)
+        Dy = as_real_array(self.Dy, "Dy", ndim=2)
+        nk, m = A.shape[0], Dy.shape[0]
         nr = len(self.references)
-        object.__setattr__(self, "Br", np.asarray(self.Br, dtype=float).reshape(nk, nr))
-        object.__setattr__(self, "Dr", np.asarray(self.Dr, dtype=float).reshape(m, nr))
+        shapes = {"A": (nk, nk), "Br": (nk, nr), "By": (nk, m), "C": (m, nk), "Dr": (m, nr), "Dy": (m, m)}
+        for name, shape in shapes.items():
+            arr = as_real_array(getattr(self, name), name, ndim=2, allow_empty=True)
+            if arr.shape != shape:
+                raise InputError(f"DynamicController `{name}` must have shape {shape}; got {arr.shape}")
+            object.__setattr__(self, name, arr)
 
     @classmethod
     def from_static(cls, ctrl: StaticController) -> DynamicController:

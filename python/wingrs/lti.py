@@ -245,12 +245,13 @@ class StateSpace:
     states: list[str] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        A = as_matrix(self.A, "A")
+        # A static gain has no states: A, B and C may be empty, D may not.
+        A = as_real_array(self.A, "A", ndim=2, allow_empty=True)
         n = A.shape[0]
         if A.shape != (n, n):
             raise InputError(f"`A` must be square; got {A.shape}")
-        B = as_matrix(self.B, "B")
-        C = as_matrix(self.C, "C")
+        B = as_real_array(self.B, "B", ndim=2, allow_empty=True)
+        C = as_real_array(self.C, "C", ndim=2, allow_empty=True)
         D = as_matrix(self.D, "D")
         if B.shape[0] != n:
             raise InputError(f"`B` must have {n} rows (states); got {B.shape}")

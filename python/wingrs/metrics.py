@@ -126,4 +126,8 @@ def suppression(disturbed: float, undisturbed: float = 1.0) -> float:
     -------
     float
     """
+    if not np.isfinite(undisturbed) or undisturbed == 0:
+        raise InputError(f"`undisturbed` must be a finite, non-zero step; got {undisturbed}")
+    if not np.isfinite(disturbed):
+        raise InputError(f"`disturbed` must be finite; got {disturbed}")
     return float(100.0 * (1.0 - abs(disturbed) / abs(undisturbed)))

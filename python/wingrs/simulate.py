@@ -218,10 +218,16 @@ class SummaryResult:
 
         if self.energy_trace.size == 0:
             raise InputError("no energy trace: simulate with energy_every > 0")
+        if not 0 < level < 1:
+            raise InputError(f"`level` must be in (0, 1); got {level}")
         ok = ~self.diverged
         tr = self.energy_trace[ok]
+        if tr.shape[0] == 0:
+            raise InputError("every run diverged; there is no energy to average")
         mean = tr.mean(axis=0)
-        half = stats.norm.ppf(0.5 + level / 2) * tr.std(axis=0, ddof=1) / np.sqrt(max(1, tr.shape[0]))
+        if tr.shape[0] == 1:
+            return mean, np.full_like(mean, -np.inf), np.full_like(mean, np.inf)
+        half = stats.norm.ppf(0.5 + level / 2) * tr.std(axis=0, ddof=1) / np.sqrt(tr.shape[0])
         return mean, mean - half, mean + half
 
     @property
@@ -458,7 +464,7 @@ def _common(sys: Any, t_end: float, dt: float, runs: int, seed: Any, first_run: 
 
 
 def _engine_args(c: dict[str, Any], steps: Any, inputs: Any, noise: Any, initial_state: Any,
-                 dt: float) -> dict[str, Any]:
+                 dt: float, max_memory: int | None = None) -> dict[str, Any]:
     ss: StateSpace = c["ss"]
     shared, per_run = _inputs_arrays(ss, inputs, c["runs"], c["n_steps"] + 1)
     x0, x0_runs = _initial(ss, initial_state, c["runs"])
@@ -471,6 +477,7 @@ def _engine_args(c: dict[str, Any], steps: Any, inputs: Any, noise: Any, initial
         "noise_std": None if noise is None else _noise_std(ss, noise),
         "hold": 1 if noise is None else _hold_steps(noise.hold, float(dt)),
         "x0": x0, "x0_runs": x0_runs, "threads": c["threads"],
+        "max_bytes": _default_max_memory() if max_memory is None else as_int(max_memory, "max_memory", minimum=1),
     }
 
 
@@ -557,12 +564,11 @@ def simulate(sys: Any, t_end: float, dt: float, runs: int = 1, *, steps: Iterabl
     ss: StateSpace = c["ss"]
     chans = _channels(ss, outputs, "output")
     dec = as_int(decimate, "decimate", minimum=1)
-    limit = _default_max_memory() if max_memory is None else as_int(max_memory, "max_memory", minimum=1)
-    args = _engine_args(c, steps, inputs, noise, initial_state, dt)
+    args = _engine_args(c, steps, inputs, noise, initial_state, dt, max_memory)
     cb, bar = _progress(progress, "simulate")
     try:
-        data, div = _core.simulate_trajectories(
-            ss.A, ss.B, ss.C, ss.D, args, channels=chans, decimate=dec, max_bytes=limit, progress=cb)
+        data, div = _core.simulate_trajectories(ss.A, ss.B, ss.C, ss.D, args, channels=chans, decimate=dec,
+                                                progress=cb)
     finally:
         if bar is not None:
             bar.close()
@@ -576,7 +582,8 @@ def simulate_summary(sys: Any, t_end: float, dt: float, runs: int = 1, *, steps:
                      first_run: int = 0, initial_state: Any = None, method: str = "rk4",
                      energy: Any = None, stats: Any = None, rule: str = "trapezoid",
                      energy_every: int = 0, threads: int | None = None, progress: Any = None,
-                     divergence_bound: float = _DEFAULT_BOUND, **kwargs: Any) -> SummaryResult:
+                     divergence_bound: float = _DEFAULT_BOUND, max_memory: int | None = None,
+                     **kwargs: Any) -> SummaryResult:
     """Simulate a batch of runs keeping only per-run summaries.
 
     Memory is proportional to the number of runs, not to runs x steps.
@@ -620,7 +627,10 @@ def simulate_summary(sys: Any, t_end: float, dt: float, runs: int = 1, *, steps:
     progress : bool or callable, optional
         ``True`` for a tqdm bar, or ``callable(done, total)``.
     divergence_bound : float, optional
-        Divergence threshold on the state.
+        Divergence threshold on the 1-norm of the state.
+    max_memory : int, optional
+        Refuse (before allocating) summaries larger than this many bytes (default: half the
+        available memory, at most 8 GiB); split larger batches with ``first_run``.
     **kwargs
         Unknown keywords raise ``TypeError``.
 
@@ -635,7 +645,7 @@ def simulate_summary(sys: Any, t_end: float, dt: float, runs: int = 1, *, steps:
     s = e if stats is None else _channels(ss, stats, "output")
     if rule not in ("trapezoid", "rectangle"):
         raise InputError(f"`rule` must be 'trapezoid' or 'rectangle'; got {rule!r}")
-    args = _engine_args(c, steps, inputs, noise, initial_state, dt)
+    args = _engine_args(c, steps, inputs, noise, initial_state, dt, max_memory)
     cb, bar = _progress(progress, "simulate")
     try:
         every = as_int(energy_every, "energy_every", minimum=0)
@@ -721,7 +731,7 @@ def step_response(sys: Any, t_end: float, dt: float, *, inputs: Any = None, outp
 
 
 def generate_noise(runs: int, n_points: int, std: Any, hold: int = 1, seed: int = 0,
-                   first_run: int = 0) -> np.ndarray:
+                   first_run: int = 0, max_memory: int | None = None) -> np.ndarray:
     """The engine's random disturbances as an array, shape (runs, n_points, len(std)).
 
     Gives peers (scipy, python-control, numpy) exactly the noise the engine
@@ -739,14 +749,18 @@ def generate_noise(runs: int, n_points: int, std: Any, hold: int = 1, seed: int 
         Hold length in steps.
     seed, first_run : int, optional
         As in :func:`simulate`.
+    max_memory : int, optional
+        Refuse (before allocating) arrays larger than this many bytes (default: half the
+        available memory, at most 8 GiB); use :class:`NoiseStream` for long records.
 
     Returns
     -------
     ndarray
     """
+    limit = _default_max_memory() if max_memory is None else as_int(max_memory, "max_memory", minimum=1)
     return _core.generate_noise(as_int(runs, "runs", minimum=1), as_int(n_points, "n_points", minimum=1),
                                 as_real_array(std, "std", ndim=1), as_int(hold, "hold", minimum=1),
-                                _seed(seed), as_int(first_run, "first_run", minimum=0, maximum=_MAX_SEED))
+                                _seed(seed), as_int(first_run, "first_run", minimum=0, maximum=_MAX_SEED), limit)
 
 
 class NoiseStream:
@@ -777,7 +791,7 @@ class NoiseStream:
         count : int
             Samples to produce (>= 0).
         """
-        return self._s.take(as_int(count, "count", minimum=0))
+        return self._s.take(as_int(count, "count", minimum=0), _default_max_memory())
 
     @property
     def position(self) -> int:

@@ -343,8 +343,23 @@ impl WingModel {
         for k in 1..=scan {
             let v = v_max * k as f64 / scan as f64;
             let (gv, _) = g(v)?;
-            if g_prev < 0.0 && gv >= 0.0 && gv.is_finite() && g_prev.is_finite() {
-                let root = brent(|x| Ok(g(x)?.0), v_prev, v, rtol * v, 300)?;
+            if g_prev < 0.0 && gv >= 0.0 {
+                let root = if g_prev.is_finite() {
+                    brent(|x| Ok(g(x)?.0), v_prev, v, rtol * v, 300)?
+                } else {
+                    // No oscillatory pole at v_prev (-inf): a pair appears already unstable inside
+                    // the interval. g is discontinuous there, so bisect on its sign.
+                    let (mut lo, mut hi) = (v_prev, v);
+                    while hi - lo > rtol * hi {
+                        let mid = 0.5 * (lo + hi);
+                        if g(mid)?.0 >= 0.0 {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    hi
+                };
                 let (_, w) = g(root)?;
                 return Ok(Crossing::Found {
                     speed: root,

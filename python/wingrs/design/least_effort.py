@@ -471,7 +471,7 @@ def root_locus(den: Any, x: float, gains: Any = None, selected: float | None = N
     """
     d = as_real_array(den, "den", ndim=1)
     if gains is None:
-        scale = abs(d[-1]) / max(abs(x), 1.0)
+        scale = (abs(d[-1]) if d[-1] != 0 else float(np.max(np.abs(d)))) / max(abs(x), 1.0)
         gains = np.logspace(np.log10(scale) - 6, np.log10(scale) + 3, 400)
     g = as_real_array(gains, "gains", ndim=1)
     if np.any(g < 0):
@@ -499,6 +499,7 @@ def gain_for_damping(den: Any, x: float, zeta: float, branch: complex | None = N
     Returns
     -------
     float
+        0 when the open-loop pole already has damping ``zeta`` or more.
 
     Raises
     ------
@@ -524,6 +525,8 @@ def gain_for_damping(den: Any, x: float, zeta: float, branch: complex | None = N
     zs = damping(tr)[1]
     zs = np.where(np.abs(tr.imag) > 1e-12, zs, np.nan)  # damping of a branch on the real axis: undefined
     above = np.flatnonzero(zs >= z)
+    if above.size and above[0] == 0:
+        return 0.0  # the open-loop pole already has this damping
     if above.size == 0:
         raise DesignError(f"the branch from the pole {complex(branch):.4g} does not reach damping {z} "
                           f"(largest {np.nanmax(zs):.4g} for gains up to {gmax:.3g})")
@@ -878,6 +881,8 @@ def least_effort(plant: TransferMatrix, x: float, b0: float | None = None, *, ze
         raise InputError("give exactly one of `b0` and `zeta`")
     if zeta is not None:
         b0v = gain_for_damping(plant.den, x, zeta)
+        if b0v <= 0:
+            raise DesignError(f"the least damped open-loop pole already has damping >= {zeta}; give b0 instead")
     else:
         b0v = as_positive(b0, "b0")
     if m == 2:

@@ -95,8 +95,8 @@ def notch_compensator(model: WingModel | None = None, v: float = 0.0, poles: Any
         raise InputError(f"`poles` needs two finite values; got {poles!r}")
     if np.any(p.real >= 0):
         raise DesignError(f"compensator poles must be in the left half plane; got {p}")
-    if abs(p[0].imag) > 0 and not np.isclose(p[0], np.conj(p[1])):
-        raise InputError("complex compensator poles must be a conjugate pair")
+    if np.any(p.imag != 0) and not np.isclose(p[0], np.conj(p[1])):
+        raise InputError(f"complex compensator poles must be a conjugate pair; got {p}")
     den = np.real(np.poly(p))
     z = least_damped_pair(model.poles(v)) if zero is None else complex(zero)
     b1, b2 = -2.0 * z.real, abs(z) ** 2

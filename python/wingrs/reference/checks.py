@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..model import WingModel
 from .thesis import ERRATUM, NOT_REPRODUCIBLE, PRINTED, REPRODUCED, PrintedValue
 
@@ -48,6 +49,9 @@ def _chapter3(model: WingModel) -> dict[str, float]:
     out["eq3.9/delta/s^0"] = float(model.determinant(0.0)[-1])
     poles = model.poles(0.0)
     upper = sorted((p for p in poles if p.imag > 0), key=lambda p: abs(p.real))
+    if model.size != 2 or len(upper) != 2:
+        raise InputError("the thesis checks apply to a 2 x 2 wing with two oscillatory pole pairs at v = 0, "
+                         f"like the thesis wing; this model has m = {model.size} and {len(upper)} pairs")
     slow, fast = upper[0], upper[1]
     out.update({"ch5/poles/slow/real": slow.real, "ch5/poles/slow/imag": slow.imag,
                 "ch5/poles/fast/real": fast.real, "ch5/poles/fast/imag": fast.imag})
@@ -301,7 +305,7 @@ def verdict_table(model: WingModel | None = None,
     rows = []
     for p in PRINTED:
         if p.key not in vals:
-            raise KeyError(f"no computed value for {p.key}")
+            raise InputError(f"no computed value for the printed value {p.key!r}")
         c = float(vals[p.key])
         diff = abs(c - p.printed)
         rel = diff / abs(p.printed) if p.printed != 0 else diff

@@ -51,10 +51,34 @@ def _info(resp: StepResponse, out: str, inp: str, y_final: float | None = None):
     return step_info(resp.time, resp.response(out, inp), y_final=y_final)
 
 
+def _time(t: float) -> float:
+    """A rise or settling time, with 'not within the record' (NaN from step_info) as +inf."""
+    return float(t) if np.isfinite(t) else float("inf")
+
+
+def _fmt_t(t: float) -> str:
+    return f"{t:.2f} s" if np.isfinite(t) else "not within the record"
+
+
 def _dc(data: ReproductionData, loop: str, outputs: list[str], inputs: list[str]) -> np.ndarray:
     cl = data.loops[loop]
     G = cl.system.dcgain()
     return G[np.ix_([cl.system.output_index(o) for o in outputs], [cl.system.input_index(i) for i in inputs])]
+
+
+def _claim_57(sup: dict[float, np.ndarray]) -> tuple[str, str]:
+    """Verdict and explanation of '57 % at v = 20' from the per-channel suppressions."""
+    s20 = sup[20.0]
+    ok = [round(float(x)) >= 57 for x in s20]
+    rising = all(sup[20.0][i] >= sup[0.0][i] for i in range(2))
+    if all(ok) and rising:
+        return SUPPORTED, "Both channels reach 57 % at 20 m/s."
+    if any(ok):
+        i = ok.index(True)
+        j = 1 - i
+        return PARTLY, (f"True for delta[{i}] ({s20[i]:.1f} %); delta[{j}] is suppressed "
+                        f"{'less' if s20[j] < sup[0.0][j] else 'more'} as v rises ({s20[j]:.1f} % at 20 m/s).")
+    return CONTRADICTED, f"Neither channel reaches 57 % at 20 m/s ({s20[0]:.1f} / {s20[1]:.1f} %)."
 
 
 def check_claims(data: ReproductionData) -> list[Claim]:
@@ -89,18 +113,21 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "dominance", "Chapter 6, figures 6.1 and 6.2", "G0 is row diagonally dominant: no Gershgorin band "
         "contains the origin.", "largest row-band radius / |g_ii| over a resonance-refined grid",
         f"reduced G0: {dr.max_ratio:.4f} (at {dr.worst_frequency:.4g} rad/s); full G0: {df.max_ratio:.3f} "
-        f"(at {df.worst_frequency:.4g} rad/s)", PARTLY if not df.dominant else SUPPORTED,
-        "True for the reduced model the thesis analyses (the ratio approaches 1 only as w -> inf, where both "
-        "g11 and g12 tend to 9 s / Delta); the full model of equation 3.9 is not dominant: its g11 nearly vanishes "
-        f"near {df.worst_frequency:.1f} rad/s (4.743 s^2 + 1487.7 = 0)."))
+        f"(at {df.worst_frequency:.4g} rad/s)",
+        CONTRADICTED if not dr.dominant else (PARTLY if not df.dominant else SUPPORTED),
+        ("True for the reduced model the thesis analyses (the ratio approaches 1 only as w -> inf, where both "
+         "g11 and g12 tend to 9 s / Delta)" if dr.dominant else "The reduced model is not dominant")
+        + ("; the full model of equation 3.9 is not dominant: its g11 nearly vanishes near "
+           f"{df.worst_frequency:.1f} rad/s (4.743 s^2 + 1487.7 = 0)." if not df.dominant
+           else "; the full model is dominant too.")))
 
     # Section 7.1: inner loop rise time and overshoot reduction.
     ri = [_info(data.ch4_inner, o, "rbar") for o in Y]
     claims.append(Claim(
         "ch7 inner rise", "Section 7.1, figure 7.3", "The inner loop reduces the rise time to 0.1 s.",
         "10-90 % rise time of y[0], y[1] after a unit step on rbar (uncompensated inner loop, v = 0)",
-        f"{ri[0].rise_time:.3f} s, {ri[1].rise_time:.3f} s",
-        SUPPORTED if max(r.rise_time for r in ri) <= 0.1 else CONTRADICTED))
+        ", ".join(f"{r.rise_time:.3f} s" if np.isfinite(r.rise_time) else "never reaches 90 %" for r in ri),
+        SUPPORTED if max(_time(r.rise_time) for r in ri) <= 0.1 else CONTRADICTED))
     # Oscillation amplitude = largest excursion beyond the final value. Open loop: unit steps on both forces
     # (the reading of figures 7.1/7.2 that matches the printed 1.3e-3 and 1.8e-3 best); inner loop: rbar step.
     both = full.outputs.sum(axis=1)  # (outputs, T): superposition of the two single-force steps
@@ -135,8 +162,9 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "time responses were unstable.", "closed-loop poles of the uncompensated dual loop, f = 0.5, v = 0",
         f"stable: {data.loops['ch4 dual f=0.5'].is_stable()}; smallest damping ratio {z05:.4f}",
         CONTRADICTED if data.loops["ch4 dual f=0.5"].is_stable() else SUPPORTED,
-        "The loop is stable but very lightly damped (a pole pair near 34 rad/s): the responses ring for "
-        "seconds, which is 'not satisfactory' but not unstable."))
+        ("The loop is stable but very lightly damped: the responses ring for seconds, which is 'not "
+         "satisfactory' but not unstable." if data.loops["ch4 dual f=0.5"].is_stable()
+         else "The loop has a closed-loop pole in the right half plane.")))
     claims.append(Claim(
         "ch7 f=0 oscillatory", "Section 7.1, figure 7.5", "With f = 0 the responses are very oscillatory.",
         "smallest closed-loop damping ratio, uncompensated dual loop, f = 0, v = 0", f"{z0:.4f}",
@@ -151,7 +179,7 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         ss_err.append(np.max(np.abs(T - c.ch5.Ss)))
         for j, inp in enumerate(R):
             inf = _info(data.ch5_steps[v], Y[j], inp, y_final=T[j, j])
-            rise.append(inf.rise_time)
+            rise.append(_time(inf.rise_time))
             os_.append(inf.overshoot)
     claims.append(Claim(
         "ch7 steady states", "Section 7.1, figures 7.7a-j", "The steady-state values are almost 1 and 0.1, as "
@@ -164,17 +192,18 @@ def check_claims(data: ReproductionData) -> list[Claim]:
     claims.append(Claim(
         "ch7 rise time", "Section 7.1, figure 7.7", "The responses have a rise time less than 0.1 s.",
         "10-90 % rise time of the diagonal responses, steps on r[0] and r[1], v = 0..20",
-        f"{min(rise):.3f} to {max(rise):.3f} s", SUPPORTED if max(rise) < 0.1 else CONTRADICTED))
+        f"{min(rise):.3f} to {max(rise):.3f} s" if np.isfinite(max(rise)) else "some response never reaches 90 %",
+        SUPPORTED if max(rise) < 0.1 else CONTRADICTED))
     os_v = np.array(os_).reshape(len(SPEEDS), 2).mean(axis=1)
-    settle_v = [max(_info(data.ch5_steps[v], Y[j], R[j], y_final=_dc(data, f"ch5 dual v={v:g}", Y, R)[j, j])
-                    .settling_time for j in range(2)) for v in SPEEDS]
+    settle_v = [max(_time(_info(data.ch5_steps[v], Y[j], R[j], y_final=_dc(data, f"ch5 dual v={v:g}", Y, R)[j, j])
+                          .settling_time) for j in range(2)) for v in SPEEDS]
     more_osc = all(b >= a - 1e-9 for a, b in zip(settle_v, settle_v[1:], strict=False))
     less_os = all(o < os_v[0] for o in os_v[1:])
     claims.append(Claim(
         "ch7 oscillation", "Section 7.1, figure 7.7", "As the velocity increases the responses become more "
         "oscillatory with less overshoot.", "mean diagonal overshoot and largest 2 % settling time at v = 0..20",
         "overshoot " + ", ".join(f"{v:g}: {o:.1f} %" for v, o in zip(SPEEDS, os_v, strict=True)) + "; settling "
-        + ", ".join(f"{v:g}: {t:.2f} s" for v, t in zip(SPEEDS, settle_v, strict=True)),
+        + ", ".join(f"{v:g}: {_fmt_t(t)}" for v, t in zip(SPEEDS, settle_v, strict=True)),
         SUPPORTED if (more_osc and less_os) else PARTLY,
         "The ringing lasts longer as v rises (the v = 0 notch no longer cancels the slow pole pair, which moves "
         "with v) and every overshoot above 0 m/s is below the 0 m/s one, though not monotonically (lowest near "
@@ -192,13 +221,13 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "ch8 57%", "Chapter 8, figures 8.1i, j", "The suppression increases slightly with speed: 57 % at v = 20.",
         "steady-state suppression at v = 0..20 (design fixed at v = 0)",
         "; ".join(f"v = {v:g}: {s[0]:.2f} / {s[1]:.2f} %" for v, s in sup.items()),
-        PARTLY, "True for delta[0] (57.5 %); delta[1] is suppressed less as v rises (53.3 % at 20 m/s)."))
-    dist_settle = {v: max(_info(data.ch5_dist[v], Y[i], D[i], y_final=1 - sup[v][i] / 100).settling_time
+        *_claim_57(sup)))
+    dist_settle = {v: max(_time(_info(data.ch5_dist[v], Y[i], D[i], y_final=1 - sup[v][i] / 100).settling_time)
                           for i in range(2)) for v in SPEEDS}
     claims.append(Claim(
         "ch8 quiescence", "Chapter 8", "Quiescence is achieved in less than 1 s.",
         "2 % settling time of y[i] after a unit step on delta[i]",
-        "; ".join(f"v = {v:g}: {t:.2f} s" for v, t in dist_settle.items()),
+        "; ".join(f"v = {v:g}: {_fmt_t(t)}" for v, t in dist_settle.items()),
         SUPPORTED if max(dist_settle.values()) < 1 else (PARTLY if dist_settle[0.0] < 1 else CONTRADICTED),
         "At v = 0 only; at higher speeds the un-notched slow mode takes up to 2 s to settle."))
 
@@ -213,6 +242,7 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         mj, hj = E.mean(k, "inner")
         rows.append(f"{k}: E_u = {mu:.6g} +- {hw:.2g}, E_4.10 = {mj:.6g} +- {hj:.2g}")
     by_u = {k: E.mean(k)[0] for k in le}
+    by_j_opt_smallest = min(le, key=lambda k: E.mean(k, "inner")[0]) == opt
     printed = [k for k in le if "0.3521" in k][0]
     others = [k for k in le if k not in (opt, printed)]
     diffs_u = [E.paired_difference(o, printed) for o in others]
@@ -230,8 +260,10 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "; paired E_4.10: " + ", ".join(f"{o}: {d:.4g} +- {h:.2g}" for o, (d, h) in zip(others, diffs_j,
                                                                                           strict=True)),
         SUPPORTED if (u_ok and j_ok) else (PARTLY if (u_ok or j_ok) else CONTRADICTED),
-        f"E_4.10 supports the claim: it ranks the designs like J(n) (smallest at the optimum n = "
-        f"{c.ch5.n:.4f}, then 0.3521). E_u {'also' if u_ok else 'does not'} rank 0.3521 below 0.3 and 0.4: it is "
+        f"E_4.10 {'supports' if j_ok else 'does not support'} the claim"
+        + (f" and ranks the designs like J(n), smallest at the optimum n = {c.ch5.n:.4f}"
+           if by_j_opt_smallest else "") + f". E_u {'also ranks' if u_ok else 'does not rank'} 0.3521 below 0.3 "
+        "and 0.4: it is "
         f"dominated by the outer loop (|P F| ~ 3000 against |k h| ~ 2), so the inner-loop gain ratio changes it by "
         f"{100 * (max(by_u.values()) / min(by_u.values()) - 1):.2f} % at most. The true optimum is n = {c.ch5.n:.4f}, "
         "not 0.3521 (see the errata)."))
@@ -243,9 +275,9 @@ def check_claims(data: ReproductionData) -> list[Claim]:
     claims.append(Claim(
         "ch9 settling", "Chapter 9, figures 9.1, 9.2 against 7.7a, 7.7i", "The Nyquist-array loop needs much "
         "more time to settle than the least-effort loop.", "2 % settling time of y[0] after a step on r[0], v = 0",
-        f"Nyquist array {na_settle.settling_time:.2f} s (overshoot {na_settle.overshoot:.0f} %), least effort "
-        f"{le_settle.settling_time:.2f} s", SUPPORTED if na_settle.settling_time > 3 * le_settle.settling_time
-        else CONTRADICTED))
+        f"Nyquist array {_fmt_t(_time(na_settle.settling_time))} (overshoot {na_settle.overshoot:.0f} %), least "
+        f"effort {_fmt_t(_time(le_settle.settling_time))}",
+        SUPPORTED if _time(na_settle.settling_time) > 3 * _time(le_settle.settling_time) else CONTRADICTED))
     claims.append(Claim(
         "ch9 decoupled", "Chapter 9", "The Nyquist-array loop is completely decoupled at steady state.",
         "closed-loop DC gain r -> y at v = 0", np.array2string(na_ss, precision=6),
@@ -256,7 +288,9 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "20 m/s (which is poor).", "steady-state suppression of the Nyquist-array loop",
         "; ".join(f"v = {v:g}: {s[0]:.2f} / {s[1]:.2f} %" for v, s in na_sup.items()),
         CONTRADICTED if min(s.min() for s in na_sup.values()) < 10 else SUPPORTED,
-        "1 - 1/(1 + 0.1) = 9.09 % at v = 0; 'about 10 %' and 'poor' hold, 'at least 10 %' does not."))
+        (f"1 - 1/(1 + k) = {100 * (1 - 1 / (1 + c.na.gains[0])):.2f} % at v = 0 for k = {c.na.gains[0]:g}; 'about "
+         "10 %' and 'poor' hold, 'at least 10 %' does not." if min(s.min() for s in na_sup.values()) < 10
+         else "Every channel is suppressed by 10 % or more.")))
     mu_na, hw_na = E.mean("Nyquist array")
     mu_le, hw_le = E.mean(opt)
     mj_le, _ = E.mean(opt, "inner")

@@ -97,13 +97,15 @@ fn system(
     })
 }
 
-/// Batches smaller than this (run-steps) run inline: they finish in milliseconds.
-const INLINE_WORK: u64 = 1 << 21;
+/// Batches below this many multiply-adds run inline, with no polling: they finish in
+/// tens of milliseconds (so Ctrl-C still stops any batch within a second).
+const INLINE_WORK: u64 = 1 << 27;
 
 /// Run `f` detached, polling for signals and reporting progress.
 fn run_detached<T: Send>(
     py: Python<'_>,
     total: u64,
+    work: u64,
     progress: Option<Py<PyAny>>,
     threads: Option<usize>,
     f: impl FnOnce(&Control, Option<&rayon::ThreadPool>) -> CoreResult<T> + Send,
@@ -117,7 +119,7 @@ fn run_detached<T: Send>(
             cancel: &cancel,
             progress: &done,
         };
-        if total <= INLINE_WORK {
+        if work <= INLINE_WORK {
             return Ok(guarded(|| f(&ctl, pool.as_ref())));
         }
         std::thread::scope(|scope| {
@@ -184,6 +186,7 @@ pub struct BatchArgs<'py> {
     x0: Option<PyReadonlyArray1<'py, f64>>,
     x0_runs: Option<PyReadonlyArray2<'py, f64>>,
     threads: Option<usize>,
+    max_bytes: usize,
 }
 
 impl BatchArgs<'_> {
@@ -220,6 +223,7 @@ impl BatchArgs<'_> {
             x0,
             method: method(&self.method)?,
             bound: self.bound,
+            max_bytes: self.max_bytes,
         };
         Ok((inputs, spec, self.threads))
     }
@@ -246,7 +250,8 @@ pub fn simulate_summary<'py>(
     let (inputs, spec, threads) = args.into_owned()?;
     let rule = self::rule(rule)?;
     let total = (spec.runs as u64).saturating_mul(spec.n_steps as u64);
-    let s = run_detached(py, total, progress, threads, |ctl, pool| {
+    let work = total.saturating_mul((sys.n * (sys.n + sys.p) + 1) as u64);
+    let s = run_detached(py, total, work, progress, threads, |ctl, pool| {
         run_summary(
             &sys,
             &inputs,
@@ -271,7 +276,7 @@ pub fn simulate_summary<'py>(
 
 /// Trajectory-mode batch: (runs, channels, times) samples and divergence times.
 #[pyfunction]
-#[pyo3(signature = (a, b, c, d, args, *, channels, decimate, max_bytes, progress))]
+#[pyo3(signature = (a, b, c, d, args, *, channels, decimate, progress))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_trajectories<'py>(
     py: Python<'py>,
@@ -282,15 +287,22 @@ pub fn simulate_trajectories<'py>(
     args: BatchArgs<'_>,
     channels: Vec<usize>,
     decimate: usize,
-    max_bytes: usize,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<ArrayPair<'py, PyArray3<f64>, PyArray1<f64>>> {
     let sys = system(&a, &b, &c, &d)?;
     let (inputs, spec, threads) = args.into_owned()?;
     let total = (spec.runs as u64).saturating_mul(spec.n_steps as u64);
-    let t = run_detached(py, total, progress, threads, |ctl, pool| {
+    let work = total.saturating_mul((sys.n * (sys.n + sys.p) + 1) as u64);
+    let t = run_detached(py, total, work, progress, threads, |ctl, pool| {
         run_trajectories(
-            &sys, &inputs, &spec, &channels, decimate, max_bytes, ctl, pool,
+            &sys,
+            &inputs,
+            &spec,
+            &channels,
+            decimate,
+            spec.max_bytes,
+            ctl,
+            pool,
         )
     })?;
     let data = out3(py, (t.runs, t.channels, t.n_times), t.data)?;
@@ -337,6 +349,18 @@ fn noise_block(gens: &mut [RunNoise], count: usize, p: usize) -> Vec<f64> {
     out
 }
 
+fn check_noise_bytes(runs: usize, count: usize, p: usize, max_bytes: usize) -> CoreResult<()> {
+    match runs.checked_mul(count).and_then(|v| v.checked_mul(p)).and_then(|v| v.checked_mul(8)) {
+        Some(b) if b <= max_bytes => Ok(()),
+        need => Err(CoreError::Memory {
+            msg: format!(
+                "{runs} runs x {count} samples x {p} channels of noise need {} bytes, above the limit of {max_bytes}; take it in smaller blocks (NoiseStream.take)",
+                need.map(|b| b.to_string()).unwrap_or_else(|| "more than 2^64".into())
+            ),
+        }),
+    }
+}
+
 fn noise_gens(
     runs: usize,
     std: Vec<f64>,
@@ -366,6 +390,7 @@ fn noise_gens(
 
 /// The engine's noise for `runs` runs and `n_points` samples: (runs, n_points, p).
 #[pyfunction]
+#[allow(clippy::too_many_arguments)]
 pub fn generate_noise<'py>(
     py: Python<'py>,
     runs: usize,
@@ -374,8 +399,10 @@ pub fn generate_noise<'py>(
     hold: usize,
     seed: u64,
     first_run: u64,
+    max_bytes: usize,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let (mut gens, p) = noise_gens(runs, vec1(&std), hold, seed, first_run)?;
+    check_noise_bytes(runs, n_points, p, max_bytes)?;
     let data = py.detach(|| noise_block(&mut gens, n_points, p));
     out3(py, (runs, n_points, p), data)
 }
@@ -407,8 +434,15 @@ impl NoiseStream {
     }
 
     /// The next `count` samples of every run: (runs, count, p).
-    fn take<'py>(&mut self, py: Python<'py>, count: usize) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    #[pyo3(signature = (count, max_bytes=usize::MAX))]
+    fn take<'py>(
+        &mut self,
+        py: Python<'py>,
+        count: usize,
+        max_bytes: usize,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let p = self.p;
+        check_noise_bytes(self.gens.len(), count, p, max_bytes)?;
         let gens = &mut self.gens;
         let data = py.detach(|| noise_block(gens, count, p));
         self.position += count;
@@ -426,8 +460,7 @@ impl NoiseStream {
 /// Deliberately panic inside a rayon worker while detached (tests check the panic becomes InternalError).
 #[pyfunction]
 pub fn _debug_panic_in_pool(py: Python<'_>, message: String) -> PyResult<usize> {
-    let total = u64::MAX; // force the threaded path
-    run_detached(py, total, None, Some(2), |_, pool| {
+    run_detached(py, 64, u64::MAX, None, Some(2), |_, pool| {
         let work = || {
             (0..64usize)
                 .into_par_iter()

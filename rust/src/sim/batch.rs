@@ -132,6 +132,8 @@ pub struct BatchSpec {
     pub method: Method,
     /// A run stops as diverged when the 1-norm of its state exceeds this (or is not finite).
     pub bound: f64,
+    /// Refuse (before allocating) results larger than this many bytes.
+    pub max_bytes: usize,
 }
 
 /// Per-run summaries (memory proportional to the number of runs).
@@ -354,6 +356,8 @@ struct SummarySink<'s> {
     energy: Lane,
     sumsq: Vec<Lane>,
     peak: Vec<Lane>,
+    /// Samples accumulated per lane (a diverged run stops counting).
+    samples: Lane,
     prev_dw: Vec<Lane>,
     /// Record the cumulative energy every `trace_every` samples (0: never).
     trace_every: usize,
@@ -403,6 +407,9 @@ impl Sink for SummarySink<'_> {
         for l in 0..LANES {
             self.energy[l] += wt[l] * c_plus * ep[l];
         }
+        for l in 0..LANES {
+            self.samples[l] += wt[l];
+        }
         for ((&st, sq), pk) in self
             .stat_idx
             .iter()
@@ -421,11 +428,16 @@ impl Sink for SummarySink<'_> {
     fn finish(&mut self, x: &[Lane], _diverged_at: &[f64; LANES]) {
         let lanes = self.out_energy.len();
         let ns = self.stat_idx.len();
-        let count = (self.n_steps + 1) as f64;
         for l in 0..lanes {
             self.out_energy[l] = self.energy[l];
+            // RMS over the samples the run produced (fewer for a diverged run)
+            let count = self.samples[l];
             for s in 0..ns {
-                self.out_rms[l * ns + s] = (self.sumsq[s][l] / count).sqrt();
+                self.out_rms[l * ns + s] = if count > 0.0 {
+                    (self.sumsq[s][l] / count).sqrt()
+                } else {
+                    0.0
+                };
                 self.out_peak[l * ns + s] = self.peak[s][l];
             }
             for i in 0..self.n {
@@ -507,13 +519,30 @@ fn chunk_impl<B: Backend, S: Sink>(
             }
         }
     }
+    let mut keep_last = last_x;
+    // An initial state already beyond the bound diverges at t = 0.
+    for l in 0..lanes {
+        let norm1: f64 = x.iter().map(|xi| xi[l].abs()).sum();
+        if norm1 > spec.bound {
+            wt[l] = 0.0;
+            any_done = true;
+            diverged_at[l] = 0.0;
+            if let Some(keep) = keep_last.as_deref_mut() {
+                for (ki, xi) in keep.iter_mut().zip(x.iter()) {
+                    ki[l] = xi[l];
+                }
+            }
+            for xi in x.iter_mut() {
+                xi[l] = 0.0;
+            }
+        }
+    }
     let mut noise: Vec<RunNoise> = match &ctx.inputs.noise {
         Some(ns) => (0..lanes)
             .map(|l| RunNoise::new(ns, spec.seed, spec.first_run + (run0 + l) as u64))
             .collect(),
         None => Vec::new(),
     };
-    let mut keep_last = last_x;
     let tsteps = n_steps + 1;
     for k in 0..=n_steps {
         // Inputs held over [t_k, t_k+1).
@@ -584,10 +613,13 @@ fn chunk_impl<B: Backend, S: Sink>(
             }
         }
         if any_done {
-            // finished lanes restart from zero each step so they stay finite
+            // finished lanes restart from zero each step so they stay finite (select, not
+            // multiply: inf * 0 would be NaN)
             for xi in xn.iter_mut() {
                 for l in 0..LANES {
-                    xi[l] *= wt[l];
+                    if wt[l] == 0.0 {
+                        xi[l] = 0.0;
+                    }
                 }
             }
         }
@@ -655,24 +687,44 @@ pub enum Isa {
 }
 
 impl Isa {
+    /// The best instruction set of this CPU (detected once; `WINGRS_PORTABLE` set in the
+    /// environment forces the portable kernel).
     pub fn detect() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        {
+        static DETECTED: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *DETECTED.get_or_init(|| {
             if std::env::var_os("WINGRS_PORTABLE").is_some() {
                 return Isa::Portable;
             }
-            if is_x86_feature_detected!("avx512f")
-                && is_x86_feature_detected!("avx512dq")
-                && is_x86_feature_detected!("avx512vl")
-                && is_x86_feature_detected!("fma")
-            {
-                return Isa::Avx512;
-            }
-            if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
-                return Isa::Avx2Fma;
+            Isa::best_supported()
+        })
+    }
+
+    fn best_supported() -> Isa {
+        for isa in [Isa::Avx512, Isa::Avx2Fma] {
+            if isa.supported() {
+                return isa;
             }
         }
         Isa::Portable
+    }
+
+    /// Whether this CPU has every feature the kernel of `self` is compiled with.
+    pub fn supported(self) -> bool {
+        match self {
+            Isa::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma => is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => {
+                is_x86_feature_detected!("avx512f")
+                    && is_x86_feature_detected!("avx512dq")
+                    && is_x86_feature_detected!("avx512vl")
+                    && is_x86_feature_detected!("avx2")
+                    && is_x86_feature_detected!("fma")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
     }
     pub fn name(self) -> &'static str {
         match self {
@@ -910,7 +962,20 @@ pub fn run_summary(
     let r = spec.runs;
     let (ne, ns, n) = (energy.len(), stats.len(), sys.n);
     let n_trace = spec.n_steps.checked_div(trace_every).map_or(0, |q| q + 1);
-    if n_trace > 0 && r.checked_mul(n_trace).is_none_or(|c| c > (1usize << 31)) {
+    let per_run = 3 + 2 * ns.max(1) + n.max(1) + n_trace.max(1);
+    match r.checked_mul(per_run).and_then(|v| v.checked_mul(8)) {
+        Some(b) if b <= spec.max_bytes => {}
+        need => {
+            return Err(CoreError::Memory {
+                msg: format!(
+                    "the summaries of {r} runs need {} bytes, above the limit of {}; split the batch into calls with first_run (the results are the same)",
+                    need.map(|b| b.to_string()).unwrap_or_else(|| "more than 2^64".into()),
+                    spec.max_bytes
+                ),
+            })
+        }
+    }
+    if n_trace > 0 && r.checked_mul(n_trace).is_none_or(|c| c > (1usize << 40)) {
         return Err(CoreError::Memory {
             msg: format!(
                 "an energy trace of {r} runs x {n_trace} points is too large; raise energy_every"
@@ -923,8 +988,9 @@ pub fn run_summary(
         n_stats: ns,
         n,
         energy: vec![0.0; r],
-        rms: vec![0.0; r * ns],
-        peak: vec![0.0; r * ns],
+        // at least one slot per run in every buffer, so the chunk zip below covers every run
+        rms: vec![0.0; r * ns.max(1)],
+        peak: vec![0.0; r * ns.max(1)],
         final_state: vec![0.0; r * n],
         diverged_at: vec![f64::INFINITY; r],
         n_trace,
@@ -952,6 +1018,7 @@ pub fn run_summary(
                     energy: [0.0; LANES],
                     sumsq: vec![[0.0; LANES]; ns],
                     peak: vec![[0.0; LANES]; ns],
+                    samples: [0.0; LANES],
                     prev_dw: vec![[0.0; LANES]; energy_idx.len()],
                     trace_every,
                     n_trace,
@@ -988,6 +1055,10 @@ pub fn run_summary(
     res?;
     if n_trace == 0 {
         out.energy_trace.clear();
+    }
+    if ns == 0 {
+        out.rms.clear();
+        out.peak.clear();
     }
     Ok(out)
 }
@@ -1111,6 +1182,7 @@ mod tests {
             x0: InitialState::Zero,
             method: Method::Rk4,
             bound: 1e12,
+            max_bytes: usize::MAX,
         }
     }
 

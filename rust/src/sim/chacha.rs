@@ -70,10 +70,10 @@ impl ChaCha8Stream {
         let input = self.input();
         match self.isa {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Isa::detect` found AVX-512F on this CPU.
+            // SAFETY: `with_key` keeps `isa` only if `Isa::supported` found AVX-512F on this CPU.
             Isa::Avx512 => unsafe { blocks_avx512(&input, self.counter, &mut self.buf) },
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Isa::detect` found AVX2 on this CPU.
+            // SAFETY: as above, for AVX2.
             Isa::Avx2Fma => unsafe { blocks_avx2(&input, self.counter, &mut self.buf) },
             _ => blocks_portable(&input, self.counter, &mut self.buf),
         }
@@ -278,14 +278,8 @@ mod tests {
 
     #[test]
     fn equals_rand_chacha_on_every_isa() {
-        let mut isas = vec![Isa::Portable];
-        let det = Isa::detect();
-        if det == Isa::Avx512 {
-            isas.push(Isa::Avx512);
-            isas.push(Isa::Avx2Fma);
-        } else if det == Isa::Avx2Fma {
-            isas.push(Isa::Avx2Fma);
-        }
+        // unsupported kernels fall back to the portable one, so every entry is safe to run
+        let isas = [Isa::Portable, Isa::Avx2Fma, Isa::Avx512];
         for &(seed, stream) in &[
             (0u64, 0u64),
             (42, 7),

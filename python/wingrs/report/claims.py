@@ -174,6 +174,7 @@ def check_claims(data: ReproductionData) -> list[Claim]:
 
     # Section 7.1: compensated closed loop, steady states, rise time, oscillation vs speed.
     ss_err, rise, os_ = [], [], []
+    T20 = _dc(data, f"ch5 dual v={SPEEDS[-1]:g}", Y, R)
     for v in SPEEDS:
         T = _dc(data, f"ch5 dual v={v:g}", Y, R)
         ss_err.append(np.max(np.abs(T - c.ch5.Ss)))
@@ -187,8 +188,8 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "closed-loop DC gain r -> y of the compensated dual loop (design fixed at v = 0)",
         "largest |DC gain - Ss| at v = " + ", ".join(f"{v:g}: {e:.4f}" for v, e in zip(SPEEDS, ss_err, strict=True)),
         SUPPORTED if max(ss_err) < 0.06 else PARTLY,
-        "Exact at the design speed; the plant's DC gain changes with v, so the interaction drifts (0.054 and "
-        "0.131 instead of 0.1 at 20 m/s)."))
+        f"Exact at the design speed (error {ss_err[0]:.1e}); the plant's DC gain changes with v, so the steady "
+        f"state drifts: at 20 m/s the DC gain is {np.array2string(T20, precision=3)} instead of Ss."))
     claims.append(Claim(
         "ch7 rise time", "Section 7.1, figure 7.7", "The responses have a rise time less than 0.1 s.",
         "10-90 % rise time of the diagonal responses, steps on r[0] and r[1], v = 0..20",
@@ -216,7 +217,8 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "steady-state suppression 100 (1 - S_ii(0)) for unit steps on delta[0], delta[1]",
         f"{sup[0.0][0]:.2f} %, {sup[0.0][1]:.2f} %",
         SUPPORTED if sup[0.0].min() >= 54.95 else CONTRADICTED,
-        "55.0 % to the printed precision (delta[0] is suppressed by 54.97 %)."))
+        f"{sup[0.0].min():.2f} % rounds to the printed 55 %." if sup[0.0].min() >= 54.95
+        else f"The smaller suppression is {sup[0.0].min():.2f} %."))
     claims.append(Claim(
         "ch8 57%", "Chapter 8, figures 8.1i, j", "The suppression increases slightly with speed: 57 % at v = 20.",
         "steady-state suppression at v = 0..20 (design fixed at v = 0)",
@@ -229,7 +231,10 @@ def check_claims(data: ReproductionData) -> list[Claim]:
         "2 % settling time of y[i] after a unit step on delta[i]",
         "; ".join(f"v = {v:g}: {_fmt_t(t)}" for v, t in dist_settle.items()),
         SUPPORTED if max(dist_settle.values()) < 1 else (PARTLY if dist_settle[0.0] < 1 else CONTRADICTED),
-        "At v = 0 only; at higher speeds the un-notched slow mode takes up to 2 s to settle."))
+        "Within 1 s at every speed." if max(dist_settle.values()) < 1 else (
+            ("Within 1 s at v = 0 only; " if dist_settle[0.0] < 1 else "")
+            + f"the slowest case takes {_fmt_t(max(dist_settle.values()))}: away from v = 0 the notch no longer "
+            "cancels the slow pole pair.")))
 
     # Chapter 8: energy for different n.
     E = data.energy

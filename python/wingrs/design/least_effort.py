@@ -37,6 +37,7 @@ from ..closedloop import ClosedLoop, StaticController, close_loop, conventional,
 from ..errors import DesignError, InputError
 from ..lti import TransferMatrix, damping
 from ..model import WingModel
+from ._plant import design_plant
 from .notch import NotchDesign, compensated_plant
 
 __all__ = [
@@ -811,11 +812,7 @@ class LeastEffortDesign:
         ClosedLoop
         """
         check_kwargs("closed_loop", kwargs)
-        mdl = model or self.model
-        if mdl is None:
-            raise InputError("this design has no wing model; pass `model=`")
-        vv = self.v if v is None else as_speed(v)
-        plant = mdl.state_space(vv if vv is not None else 0.0, reduced=reduced)
+        plant = design_plant(self.model, self.v, model, v, reduced)
         comp = self.notch.compensator if self.notch is not None else None
         extras = dict(extra_outputs or {})
         extras.setdefault("inner_index[0]", np.sqrt(self.k @ self.k) * self.h[0] * np.eye(len(self.h))[0])

@@ -23,6 +23,7 @@ from ..closedloop import ClosedLoop, DynamicController, close_loop
 from ..errors import DesignError, InputError
 from ..lti import StateSpace
 from ..model import WingModel
+from ._plant import design_plant
 
 __all__ = ["LqgDesign", "lqg_design", "lqg_for_suppression", "dc_suppression"]
 
@@ -82,12 +83,9 @@ class LqgDesign:
         ClosedLoop
         """
         check_kwargs("closed_loop", kwargs)
-        mdl = model or self.model
-        if mdl is None:
-            raise InputError("this design has no wing model; pass `model=`")
-        vv = self.v if v is None else as_speed(v)
         red = self.reduced if reduced is None else reduced
-        return close_loop(mdl.state_space(vv or 0.0, reduced=red), self.controller(), disturbance=disturbance)
+        return close_loop(design_plant(self.model, self.v, model, v, red), self.controller(),
+                          disturbance=disturbance)
 
 
 def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_bandwidth: float = 0.1,

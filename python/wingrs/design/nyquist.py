@@ -28,6 +28,7 @@ from ..closedloop import ClosedLoop, close_loop, multi_loop
 from ..errors import DesignError, InputError, SingularMatrixError
 from ..lti import StateSpace, TransferMatrix, damping
 from ..model import WingModel
+from ._plant import design_plant
 
 __all__ = [
     "frequency_grid",
@@ -552,12 +553,8 @@ class NyquistArrayDesign:
         -------
         ClosedLoop
         """
-        mdl = model or self.model
-        if mdl is None:
-            raise InputError("this design has no wing model; pass `model=`")
-        vv = self.v if v is None else v
-        plant = mdl.state_space(vv or 0.0, reduced=reduced)
-        return close_loop(plant, self.controller(), disturbance=disturbance)
+        return close_loop(design_plant(self.model, self.v, model, v, reduced), self.controller(),
+                          disturbance=disturbance)
 
 
 def nyquist_design(plant: Any = None, gains: Any = (0.1, 0.1), *, model: WingModel | None = None,

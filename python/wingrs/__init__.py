@@ -34,6 +34,7 @@ from .errors import (
     UnstableSystemError,
     WingrsError,
 )
+from .gustinput import GustInput
 from .lti import StateSpace, TransferMatrix, damping
 from .model import OpenLoopAnalysis, PoleSweep, StabilityBoundary, WingModel
 from .poly import PolyMatrix
@@ -58,6 +59,7 @@ from .sweep import sweep
 __all__ = [
     "__version__",
     "WingModel",
+    "GustInput",
     "StabilityBoundary",
     "PoleSweep",
     "OpenLoopAnalysis",

@@ -11,7 +11,7 @@ leading block of the inverse of the lag pencil with lags (both exact polynomial 
 Holds: :class:`WingModel` (matrices, the names and units that describe them, its
 evaluations and stability scans, pickling and file I/O through ``modelfile``).
 May import: ``_core``, ``_validation``, ``errors``, ``poly``, ``lti``, ``stability``, ``modelfile``,
-``modelmeta``, ``lags``, ``modelforms``.
+``modelmeta``, ``lags``, ``modelforms``, ``gustinput``.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ import numpy as np
 from . import _core, modelfile
 from ._validation import MAX_DOF, as_square, as_square_or_zero
 from .errors import InputError
+from .gustinput import GustInput, as_gust, gust_to_dict
 from .lags import AeroLag, as_lags, lag_to_dict
 from .modelforms import ModelForms
 from .modelmeta import describe
@@ -75,6 +76,11 @@ class WingModel(ModelForms, StabilityScans):
     reference_length : float, optional
         The ``b`` of the lag roots ``-beta v / b`` (the semichord of a section; 1 for a
         nondimensional model); required with ``lags``.
+    gust : GustInput or mapping, optional
+        A vertical-gust input: the loads ``f = v force Psi(s b / v) w_g`` on the force inputs and
+        the turbulence (``sigma_w``, ``L_w``) to study them in (see :mod:`wingrs.gustinput`; a
+        mapping has the fields of a model file's ``[gust]`` table). Kussner's ``Psi`` needs
+        ``reference_length``.
 
     Notes
     -----
@@ -93,7 +99,7 @@ class WingModel(ModelForms, StabilityScans):
     def __init__(self, A0: Any, A1: Any, A2: Any, B: Any = 0, C: Any = 0, *, name: str = "wing",
                  dofs: Any = None, inputs: Any = None, outputs: Any = None, units: Any = None,
                  design_speed: Any = None, speed_range: Any = None, notes: str = "", lags: Any = None,
-                 reference_length: Any = None) -> None:
+                 reference_length: Any = None, gust: Any = None) -> None:
         a0 = as_square(A0, "A0")
         m = a0.shape[0]
         if m > MAX_DOF:
@@ -108,6 +114,7 @@ class WingModel(ModelForms, StabilityScans):
                               units=units, design_speed=design_speed, speed_range=speed_range)
         self._mats = mats
         self._lags, self._ref = as_lags(lags, m, reference_length)
+        self._gust = as_gust(gust, m, self._ref)
         core_lags = [(lag.E, lag.F, lag.beta) for lag in self._lags]
         self._core = _core.CoreWingModel(mats["A0"], mats["A1"], mats["A2"], mats["B"], mats["C"], core_lags,
                                          1.0 if self._ref is None else self._ref)
@@ -174,13 +181,19 @@ class WingModel(ModelForms, StabilityScans):
         return self._ref
 
     @property
+    def gust(self) -> GustInput | None:
+        """The vertical-gust input (None when the model has none); loads: :func:`wingrs.aero.gust_loads`."""
+        return self._gust
+
+    @property
     def n_states(self) -> int:
         """States of the first-order form: ``2m`` plus the lag states."""
         return int(self._core.n_states)
 
     def __repr__(self) -> str:
         lag = f", lags={len(self._lags)}" if self._lags else ""
-        return f"WingModel(m={self.size}{lag}, name={self.name!r})"
+        gust = ", gust" if self._gust is not None else ""
+        return f"WingModel(m={self.size}{lag}{gust}, name={self.name!r})"
 
     # -- equality, hashing, pickling -------------------------------------------------------------
 
@@ -189,7 +202,7 @@ class WingModel(ModelForms, StabilityScans):
         meta["units"] = tuple(sorted(meta["units"].items()))
         for k in ("dofs", "inputs", "outputs"):
             meta[k] = tuple(meta[k])
-        return (*(meta[k] for k in sorted(meta)), self._ref, self._lags)
+        return (*(meta[k] for k in sorted(meta)), self._ref, self._lags, self._gust)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, WingModel):
@@ -239,6 +252,8 @@ class WingModel(ModelForms, StabilityScans):
             out["reference_length"] = self._ref
         if self._lags:
             out["lags"] = [lag_to_dict(lag, plain) for lag in self._lags]
+        if self._gust is not None:
+            out["gust"] = gust_to_dict(self._gust, plain)
         return out
 
     @classmethod

@@ -43,13 +43,27 @@ per term::
 
 In an ``.npz`` archive the lag matrices are the members ``lag<j>_D`` (or ``lag<j>_E`` and
 ``lag<j>_F``) and ``meta`` holds ``reference_length`` and ``lags = [{"beta": ...}, ...]``.
+
+A vertical-gust input (optional; see :mod:`wingrs.gustinput`), the loads
+``f = v force Psi(s b / v) w_g`` and the turbulence ``wingrs report`` compares them in::
+
+    [gust]
+    force = [-0.1, 0.03]             # m entries: force per unit gust velocity per unit speed
+    sigma_w = 0.02                   # gust intensity (RMS of w_g, >= 0), model speed unit
+    L_w = 500.0                      # scale length (> 0), model length unit
+    kussner = true                   # optional, default true: Psi = Kussner's approximation
+                                     # (needs reference_length); false: Psi = 1 (quasi-steady)
+    form = "MIL-HDBK-1797"           # optional: L = 2 L_w; "MIL-F-8785C": L = L_w
+    speeds = [1.0, 1.5]              # optional, speeds > 0 compared (default: the report's)
+
+In an ``.npz`` archive ``force`` is the member ``gust_force`` and ``meta`` holds the other fields
+as ``gust = {"sigma_w": ..., "L_w": ..., ...}``.
 """
 
 from __future__ import annotations
 
 import io
 import json
-import math
 import os
 import sys
 import zipfile
@@ -61,6 +75,7 @@ import numpy as np
 
 from ._validation import MAX_DOF, as_square_or_zero
 from .errors import InputError
+from .modeltoml import toml_float, toml_matrix, toml_str
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -94,8 +109,9 @@ META_FIELDS = ("name", "notes", "dofs", "inputs", "outputs", "design_speed", "sp
 FORMAT_VERSION = 1
 #: Largest model file read (a 16 x 16 model written in full takes about 40 kB).
 MAX_FILE_BYTES = 1 << 20
-_TOP_LEVEL = {"version", "matrices", "reference_length", "lags", *META_FIELDS}
+_TOP_LEVEL = {"version", "matrices", "reference_length", "lags", "gust", *META_FIELDS}
 _LAG_MATRICES = ("D", "E", "F")
+_GUST_MEMBER = "gust_force"
 
 
 def located(exc: InputError, source: str, given: Mapping[str, str] | None = None) -> InputError:
@@ -221,6 +237,11 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
         kwargs["reference_length"] = data["reference_length"]
     if "lags" in data:
         kwargs["lags"] = _parse_lags(data["lags"], prefix)
+    if "gust" in data:  # checked field by field by wingrs.gustinput.as_gust
+        if not isinstance(data["gust"], Mapping):
+            raise InputError(f"`{prefix}gust` must be a table ([gust] in TOML) with force, sigma_w and L_w; "
+                             f"got {_show(data['gust'])}")
+        kwargs["gust"] = data["gust"]
     return kwargs, given
 
 
@@ -305,9 +326,9 @@ def _read_npz(p: Path) -> dict[str, Any]:
     with archive:
         for info in archive.infolist():
             key = info.filename[:-4] if info.filename.endswith(".npy") else info.filename
-            if key not in (*MATRIX_FIELDS, "meta") and _lag_member(key) is None:
+            if key not in (*MATRIX_FIELDS, "meta", _GUST_MEMBER) and _lag_member(key) is None:
                 raise InputError(f"unknown member `{info.filename}`; an .npz model holds A0, A1, A2, B, C, "
-                                 "lag<j>_D (or lag<j>_E, lag<j>_F) and meta")
+                                 f"lag<j>_D (or lag<j>_E, lag<j>_F), {_GUST_MEMBER} and meta")
             if info.file_size > MAX_FILE_BYTES:
                 raise InputError(f"member `{key}` unpacks to {info.file_size} bytes (at most {MAX_FILE_BYTES})")
             try:
@@ -344,6 +365,13 @@ def _npz_to_dict(arrays: dict[str, np.ndarray]) -> dict[str, Any]:
     lag_arrays = {k: arrays.pop(k) for k in list(arrays) if _lag_member(k) is not None}
     if lag_arrays or "lags" in data:
         data["lags"] = _npz_lags(data.get("lags"), lag_arrays)
+    if _GUST_MEMBER in arrays:
+        gust = data.get("gust")
+        if not isinstance(gust, dict):
+            raise InputError(f"member `{_GUST_MEMBER}` needs `gust` = {{\"sigma_w\": ..., \"L_w\": ...}} in `meta`")
+        if "force" in gust:
+            raise InputError(f"`gust.force` is given both in `meta` and as member `{_GUST_MEMBER}`")
+        data["gust"] = {**gust, "force": arrays.pop(_GUST_MEMBER)}
     data["matrices"] = arrays
     return data
 
@@ -406,48 +434,14 @@ def write(path: str | os.PathLike[str], data: Mapping[str, Any], *, header: str 
                 for j, lag in enumerate(data["lags"]):
                     members.update({f"lag{j}_{k}": np.asarray(lag[k], dtype=float)
                                     for k in _LAG_MATRICES if k in lag})
+            if data.get("gust") is not None:
+                meta["gust"] = {k: v for k, v in data["gust"].items() if k != "force"}
+                members[_GUST_MEMBER] = np.asarray(data["gust"]["force"], dtype=float)
             members["meta"] = np.array(json.dumps(meta))
             with open(p, "wb") as fh:
                 np.savez(fh, **members)
     except OSError as exc:
         raise InputError(f"{p}: cannot be written ({exc.strerror or exc})") from None
-
-
-def _toml_str(s: str) -> str:
-    out = ['"']
-    for ch in s:
-        code = ord(ch)
-        if ch == '"':
-            out.append('\\"')
-        elif ch == "\\":
-            out.append("\\\\")
-        elif ch == "\n":
-            out.append("\\n")
-        elif ch == "\t":
-            out.append("\\t")
-        elif code < 0x20 or code == 0x7F:
-            out.append(f"\\u{code:04X}")
-        else:
-            out.append(ch)
-    out.append('"')
-    return "".join(out)
-
-
-def _toml_float(x: float) -> str:
-    x = float(x)
-    if not math.isfinite(x):
-        raise InputError(f"cannot write the non-finite value {x} to a model file")
-    return repr(x)
-
-
-def _toml_matrix(a: np.ndarray, zero: bool = True) -> str:
-    a = np.asarray(a, dtype=float)
-    if zero and not np.any(a) and not np.any(np.signbit(a)):
-        return "0"
-    rows = ["[" + ", ".join(_toml_float(x) for x in row) + "]" for row in a]
-    if len(rows) == 1:
-        return "[" + rows[0] + "]"
-    return "[\n    " + ",\n    ".join(rows) + ",\n]"
 
 
 def to_toml(data: Mapping[str, Any], header: str = "") -> str:
@@ -464,30 +458,48 @@ def to_toml(data: Mapping[str, Any], header: str = "") -> str:
     lines.append(f"version = {FORMAT_VERSION}")
     for key in ("name", "notes"):
         if data.get(key) is not None:
-            lines.append(f"{key} = {_toml_str(str(data[key]))}")
+            lines.append(f"{key} = {toml_str(str(data[key]))}")
     for key, what in (("dofs", "degrees of freedom q"), ("inputs", "force inputs f"),
                       ("outputs", "outputs (the q)")):
         if data.get(key) is not None:
             lines.append(f"# names of the {what}")
-            lines.append(f"{key} = [" + ", ".join(_toml_str(n) for n in data[key]) + "]")
+            lines.append(f"{key} = [" + ", ".join(toml_str(n) for n in data[key]) + "]")
     if data.get("design_speed") is not None:
-        lines.append(f"design_speed = {_toml_float(data['design_speed'])}")
+        lines.append(f"design_speed = {toml_float(data['design_speed'])}")
     if data.get("speed_range") is not None:
         lo, hi = data["speed_range"]
-        lines.append(f"speed_range = [{_toml_float(lo)}, {_toml_float(hi)}]")
+        lines.append(f"speed_range = [{toml_float(lo)}, {toml_float(hi)}]")
     if data.get("reference_length") is not None:
         lines.append("# b of the lag roots -beta v / b")
-        lines.append(f"reference_length = {_toml_float(data['reference_length'])}")
+        lines.append(f"reference_length = {toml_float(data['reference_length'])}")
     units = data.get("units") or {}
     if units:
-        lines += ["", "[units]"] + [f"{k} = {_toml_str(str(v))}" for k, v in units.items()]
+        lines += ["", "[units]"] + [f"{k} = {toml_str(str(v))}" for k, v in units.items()]
     lines += ["", "# M(s, v) = A0 s^2 + (A1 + v B) s + (A2 + v^2 C); 0 means no such term", "[matrices]"]
     for key in MATRIX_FIELDS:
         if key in data["matrices"]:
             lines.append(f"# {_MEANING[key]}")
-            lines.append(f"{key} = {_toml_matrix(data['matrices'][key])}")
+            lines.append(f"{key} = {toml_matrix(data['matrices'][key])}")
     for lag in data.get("lags") or ():
         lines += ["", "# aerodynamic lag term v^2 D s / (s + beta v / b), D = E F when factored", "[[lags]]",
-                  f"beta = {_toml_float(lag['beta'])}"]
-        lines += [f"{k} = {_toml_matrix(lag[k], zero=False)}" for k in _LAG_MATRICES if k in lag]
+                  f"beta = {toml_float(lag['beta'])}"]
+        lines += [f"{k} = {toml_matrix(lag[k], zero=False)}" for k in _LAG_MATRICES if k in lag]
+    if data.get("gust") is not None:
+        lines += _toml_gust(data["gust"])
     return "\n".join(lines) + "\n"
+
+
+def _toml_gust(gust: Mapping[str, Any]) -> list[str]:
+    """The ``[gust]`` table's lines (see the module for the fields)."""
+    lines = ["", "# vertical gust: loads f = v force Psi(s b / v) w_g, Psi = Kussner's approximation or 1 "
+             "(kussner = false);", "# turbulence of intensity sigma_w (speed unit) and scale length L_w "
+             "(length unit)", "[gust]",
+             "force = [" + ", ".join(toml_float(x) for x in np.asarray(gust["force"], dtype=float).ravel()) + "]",
+             f"sigma_w = {toml_float(gust['sigma_w'])}", f"L_w = {toml_float(gust['L_w'])}"]
+    if "kussner" in gust:
+        lines.append(f"kussner = {'true' if gust['kussner'] else 'false'}")
+    if "form" in gust:
+        lines.append(f"form = {toml_str(str(gust['form']))}")
+    if gust.get("speeds") is not None:
+        lines.append("speeds = [" + ", ".join(toml_float(v) for v in gust["speeds"]) + "]")
+    return lines

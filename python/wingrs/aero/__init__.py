@@ -7,11 +7,11 @@
 * :mod:`wingrs.aero.frequency` -- :class:`FrequencyModel`, a structure with forces known at
   harmonic motion (exact Theodorsen loads, or a wing model's own terms);
 * :mod:`wingrs.aero.pk` -- the p-k and k (V-g) methods and the state-space flutter diagram;
-* :mod:`wingrs.aero.gust` -- Dryden and von Karman vertical-gust shaping filters and their
-  coupling to a plant or a closed loop.
+* :mod:`wingrs.aero.gust` -- Dryden and von Karman vertical-gust shaping filters, the gust loads
+  of a model's gust input (:func:`gust_loads`) and their coupling to a plant or a closed loop.
 
 Layer: the model layer (beside :mod:`wingrs.model`). May import: ``_validation``,
-``_equality``, ``errors``, ``lags``, ``lti``, ``model``, ``modelmeta``, ``stability``; not
+``_equality``, ``errors``, ``gustinput``, ``lags``, ``lti``, ``model``, ``modelmeta``, ``stability``; not
 ``models`` or anything above.
 """
 
@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from .frequency import FrequencyModel, WingModelForces
 from .functions import JONES, KUSSNER, LagApproximation, TheodorsenFit, fit_theodorsen, theodorsen
-from .gust import GUST_FORMS, GUST_SPECTRA, dryden, gust_psd, von_karman, white_noise_std, with_gust
+from .gust import GUST_FORMS, GUST_SPECTRA, dryden, gust_loads, gust_psd, von_karman, white_noise_std, with_gust
 from .pk import FlutterDiagram, k_method, pk_flutter, state_space_diagram
 from .rfa import FIT_METHODS, RationalAero, fit_rfa
 
@@ -42,6 +42,7 @@ __all__ = [
     "dryden",
     "von_karman",
     "gust_psd",
+    "gust_loads",
     "with_gust",
     "white_noise_std",
     "GUST_SPECTRA",

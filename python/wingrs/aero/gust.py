@@ -28,9 +28,14 @@ intensity with the standard deviation :func:`white_noise_std` ``= 1 / sqrt(dt)``
 :func:`wingrs.models.section_gust`) to a plant or closed loop, so the engine's noise on one
 new input drives the turbulence (bit-reproducible like any other noise input).
 
-Holds: :func:`dryden`, :func:`von_karman`, :func:`gust_psd`, :func:`with_gust`,
-:func:`white_noise_std`, :data:`GUST_SPECTRA`, :data:`GUST_FORMS`.
-May import: numpy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.lti``.
+The gust loads of any model, ``f = v force Psi(s b / v) w_g`` (:func:`gust_loads`; ``Psi`` is 1 or
+Kussner's approximation, :data:`wingrs.aero.KUSSNER`), are the state space of a model's
+:class:`wingrs.GustInput` (the ``[gust]`` table of a model file).
+
+Holds: :func:`dryden`, :func:`von_karman`, :func:`gust_psd`, :func:`gust_loads`, :func:`with_gust`,
+:func:`white_noise_std`, :data:`GUST_SPECTRA`, :data:`GUST_FORMS` (defined in ``wingrs.gustinput``).
+May import: numpy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.gustinput``, ``wingrs.lti``,
+``wingrs.aero.functions``.
 """
 
 from __future__ import annotations
@@ -41,16 +46,17 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_positive, as_real_array
+from .._validation import as_positive, as_real_array, as_vector
 from ..errors import InputError
+from ..gustinput import GUST_FORMS
 from ..lti import StateSpace
+from .functions import KUSSNER
 
-__all__ = ["dryden", "von_karman", "gust_psd", "with_gust", "white_noise_std", "GUST_SPECTRA", "GUST_FORMS"]
+__all__ = ["dryden", "von_karman", "gust_psd", "gust_loads", "with_gust", "white_noise_std", "GUST_SPECTRA",
+           "GUST_FORMS"]
 
 #: The spectra of :func:`gust_psd`.
 GUST_SPECTRA = ("dryden", "von-karman")
-#: Scale-length conventions: the ``L`` of the spectrum is ``factor * L_w``.
-GUST_FORMS = {"MIL-HDBK-1797": 2.0, "MIL-F-8785C": 1.0}
 #: The von Karman approximation: numerator and denominator coefficients in ``T s``, ascending.
 _VK_NUM = (1.0, 2.7478, 0.3398)
 _VK_DEN = (1.0, 2.9958, 1.9754, 0.1539)
@@ -198,6 +204,59 @@ def gust_psd(kind: str, omega: Any, sigma_w: float, L_w: float, V: float, *, for
     num = sum(c * p**i for i, c in enumerate(_VK_NUM))
     den = sum(c * p**i for i, c in enumerate(_VK_DEN))
     return sig**2 * T / math.pi * np.abs(num / den) ** 2
+
+
+def gust_loads(force: Any, v: float, b: float | None = None, *, kussner: bool = True,
+               outputs: Sequence[str] | None = None) -> StateSpace:
+    """The gust loads ``f = v force Psi(s b / v) w_g`` as a state space from ``w_g`` to the m forces.
+
+    ``Psi = 1`` (quasi-steady) or Kussner's approximation ``Psi(p) = (1 - sum A_j) + sum A_j beta_j
+    / (p + beta_j)`` (:data:`wingrs.aero.KUSSNER`: ``A = (0.5, 0.5)``, ``beta = (0.13, 1)``),
+    realised with one state per term, ``z_j' = -a_j z_j + a_j w_g``, ``a_j = beta_j v / b``.
+
+    Parameters
+    ----------
+    force : array_like, shape (m,)
+        Force per unit gust velocity per unit speed on each force input (finite).
+    v : float
+        Air speed (> 0).
+    b : float, optional
+        Reference length of ``p = s b / v`` (> 0); required with ``kussner``.
+    kussner : bool, optional
+        Kussner's build-up (True) or quasi-steady loads (False).
+    outputs : sequence of str, optional
+        Names of the m forces (default ``f[i]``).
+
+    Returns
+    -------
+    StateSpace
+        Input ``"w_g"``, m outputs; states ``kussner[0]``, ``kussner[1]`` (none when quasi-steady).
+
+    Examples
+    --------
+    >>> from wingrs.aero import gust_loads
+    >>> gust_loads([-0.1, 0.03], 2.0, kussner=False).D.ravel().tolist()
+    [-0.2, 0.06]
+    """
+    if not isinstance(kussner, bool):
+        raise InputError(f"`kussner` must be True or False; got {kussner!r}")
+    vec = as_vector(force, "force")
+    u = as_positive(v, "v")
+    m = vec.size
+    names = [f"f[{i}]" for i in range(m)] if outputs is None else list(outputs)
+    if len(names) != m:
+        raise InputError(f"`outputs` must name the {m} forces; got {len(names)} names")
+    col = u * vec.reshape(m, 1)
+    if not kussner:
+        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((m, 0)), col, inputs=["w_g"], outputs=names)
+    if b is None:
+        raise InputError("`b` (the reference length of Kussner's Psi(s b / v)) is required with kussner=True")
+    bb = as_positive(b, "b")
+    amps, roots = np.array(KUSSNER.amplitudes), np.array(KUSSNER.betas) * u / bb
+    C = col @ amps.reshape(1, -1)
+    D = col * (1.0 - amps.sum())
+    return StateSpace(np.diag(-roots), roots.reshape(-1, 1), C, D, inputs=["w_g"], outputs=names,
+                      states=[f"kussner[{j}]" for j in range(amps.size)])
 
 
 def _system_of(sys: Any) -> StateSpace:

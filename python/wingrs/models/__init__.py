@@ -6,7 +6,8 @@
   approximation) aerodynamics;
 * :func:`theodorsen_section`, :func:`theodorsen_section_si`: the same section with
   Theodorsen's exact function, for the p-k and k methods of :mod:`wingrs.aero`;
-* :func:`section_gust`, :func:`section_gust_si`: gust loads on the section (Kussner);
+* :func:`section_gust`, :func:`section_gust_si`: gust loads on the section (Kussner), and the
+  ``force`` of its gust input (:func:`section_gust_force`, :func:`section_gust_force_si`);
 * :func:`nlevp_wing`: the 3 x 3 ``wing`` problem of the NLEVP collection (Frazer, Duncan
   & Collar).
 
@@ -15,7 +16,7 @@ The thesis wing is :func:`wingrs.thesis.wing`. May import: ``model``, ``aero`` a
 
 from __future__ import annotations
 
-from .gust import section_gust, section_gust_si
+from .gust import section_gust, section_gust_force, section_gust_force_si, section_gust_si
 from .nlevp import NLEVP_WING_EIGENVALUES, nlevp_wing
 from .section import (
     AERO_MODELS,
@@ -30,5 +31,6 @@ from .section import (
 )
 
 __all__ = ["typical_section", "typical_section_si", "theodorsen_section", "theodorsen_section_si",
-           "section_gust", "section_gust_si", "section_loads", "TheodorsenForces", "HODGES_PIERCE_EXAMPLE",
+           "section_gust", "section_gust_si", "section_gust_force", "section_gust_force_si",
+           "section_loads", "TheodorsenForces", "HODGES_PIERCE_EXAMPLE",
            "LEE_JIANG_WONG_EXAMPLE", "AERO_MODELS", "nlevp_wing", "NLEVP_WING_EIGENVALUES"]

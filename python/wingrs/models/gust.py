@@ -10,39 +10,54 @@ approximation of Kussner's sharp-edged-gust function, ``psi(tau) ~ 1 - 0.5 e^(-0
 edge: ``Psi(p) = 0.5 * 0.13 / (p + 0.13) + 0.5 / (p + 1)``; or ``Psi = 1`` (quasi-steady,
 ``kussner=False``). The noncirculatory gust terms are left out (as in Kussner's function).
 
-Holds: :func:`section_gust`, :func:`section_gust_si`.
+Holds: :func:`section_gust`, :func:`section_gust_si`, :func:`section_gust_force`, :func:`section_gust_force_si`.
 May import: ``lti``, ``aero``, ``_validation``, ``errors``.
 """
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from .._validation import as_positive, as_real
-from ..aero.functions import KUSSNER
-from ..errors import InputError
+from ..aero.gust import gust_loads
 from ..lti import StateSpace
 
-__all__ = ["section_gust", "section_gust_si"]
+__all__ = ["section_gust", "section_gust_si", "section_gust_force", "section_gust_force_si"]
 
 
-def _loads(direction: np.ndarray, U: float, b: float, kussner: Any, outputs: list[str]) -> StateSpace:
-    """``f = -U direction Psi(s b / U) w_g`` as a state space (one state per Kussner term)."""
-    if not isinstance(kussner, bool):
-        raise InputError(f"`kussner` must be True or False; got {kussner!r}")
-    col = -U * direction.reshape(2, 1)
-    if not kussner:
-        return StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((2, 0)), col, inputs=["w_g"],
-                          outputs=outputs)
-    amps, roots = np.array(KUSSNER.amplitudes), np.array(KUSSNER.betas) * U / b
-    # Psi = (1 - sum A_j) + sum A_j a_j / (s + a_j); states z_j' = -a_j z_j + a_j w_g
-    A, B = np.diag(-roots), roots.reshape(-1, 1)
-    C = col @ amps.reshape(1, -1)
-    D = col * (1.0 - amps.sum())
-    return StateSpace(A, B, C, D, inputs=["w_g"], outputs=outputs,
-                      states=[f"kussner[{j}]" for j in range(amps.size)])
+def section_gust_force(*, a: float, mu: float) -> np.ndarray:
+    """The ``force`` of the nondimensional section's gust input: ``-[2, -(1 + 2a)] / mu``.
+
+    The loads of :func:`section_gust` are ``f = V force Psi(s / V) w_g`` (the general form of
+    :func:`wingrs.aero.gust_loads`, reference length 1): the lift ``2 pi rho U b w_g`` per unit
+    gust velocity, plunge force positive down, moment about P ``b (1/2 + a)`` times the lift.
+
+    Parameters
+    ----------
+    a : float
+        Reference point aft of mid-chord, in semichords.
+    mu : float
+        Mass ratio (> 0).
+    """
+    av, muv = as_real(a, "a"), as_positive(mu, "mu")
+    return -(np.array([2.0, -(1.0 + 2.0 * av)]) / muv)
+
+
+def section_gust_force_si(*, b: float, rho: float, a: float) -> np.ndarray:
+    """The ``force`` of the SI section's gust input: ``-2 pi rho b [1, -(1/2 + a) b]`` (N/m and
+    N m/m per m/s of gust per m/s of air speed; reference length ``b``).
+
+    Parameters
+    ----------
+    b : float
+        Semichord (m).
+    rho : float
+        Air density (kg/m^3).
+    a : float
+        Reference point aft of mid-chord, in semichords.
+    """
+    bv, rv, av = as_positive(b, "b"), as_positive(rho, "rho"), as_real(a, "a")
+    return -(2.0 * np.pi * rv * bv * np.array([1.0, -(0.5 + av) * bv]))
 
 
 def section_gust(*, a: float, mu: float, V: float, kussner: bool = True) -> StateSpace:
@@ -70,8 +85,8 @@ def section_gust(*, a: float, mu: float, V: float, kussner: bool = True) -> Stat
         disturbances with :func:`wingrs.aero.with_gust`).
     """
     av, muv, v = as_real(a, "a"), as_positive(mu, "mu"), as_positive(V, "V")
-    direction = np.array([2.0, -(1.0 + 2.0 * av)]) / muv
-    return _loads(direction, v, 1.0, kussner, ["F_h/(m b omega_theta^2)", "M_P/(m b^2 omega_theta^2)"])
+    return gust_loads(section_gust_force(a=av, mu=muv), v, 1.0, kussner=kussner,
+                      outputs=["F_h/(m b omega_theta^2)", "M_P/(m b^2 omega_theta^2)"])
 
 
 def section_gust_si(*, b: float, rho: float, a: float, U: float, kussner: bool = True) -> StateSpace:
@@ -99,5 +114,5 @@ def section_gust_si(*, b: float, rho: float, a: float, U: float, kussner: bool =
         Input ``"w_g"``; outputs ``"F_h (N/m)"``, ``"M_P (N m/m)"``.
     """
     bv, rv, av, u = as_positive(b, "b"), as_positive(rho, "rho"), as_real(a, "a"), as_positive(U, "U")
-    direction = 2.0 * np.pi * rv * bv * np.array([1.0, -(0.5 + av) * bv])
-    return _loads(direction, u, bv, kussner, ["F_h (N/m)", "M_P (N m/m)"])
+    return gust_loads(section_gust_force_si(b=bv, rho=rv, a=av), u, bv, kussner=kussner,
+                      outputs=["F_h (N/m)", "M_P (N m/m)"])

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -38,6 +39,7 @@ from .._validation import as_int, as_positive, as_real
 from ..aero.functions import JONES, LagApproximation, fit_theodorsen, theodorsen
 from ..errors import InputError
 from ..model import WingModel
+from .gust import section_gust_force, section_gust_force_si
 
 __all__ = ["typical_section", "typical_section_si", "theodorsen_section", "theodorsen_section_si",
            "HODGES_PIERCE_EXAMPLE", "LEE_JIANG_WONG_EXAMPLE", "AERO_MODELS", "section_loads", "TheodorsenForces"]
@@ -134,8 +136,22 @@ def _check(a: Any, e: Any, mu: Any, r2: Any, sigma: Any) -> tuple[float, ...]:
     return av, xt, muv, r2v, sv
 
 
+def _with_gust(mats: dict[str, Any], gust: Any, force: Any, b: float) -> dict[str, Any]:
+    """``mats`` with the section's gust input (its ``force`` and reference length ``b``) when asked."""
+    if gust is None:
+        return mats
+    if not isinstance(gust, Mapping):
+        raise InputError("`gust` must be a dict of sigma_w, L_w and optionally kussner, form, speeds (the "
+                         f"fields of a [gust] table); got {gust!r}")
+    if "force" in gust:
+        raise InputError("`gust` must not give `force`: the section's gust force follows from a and mu "
+                         "(wingrs.models.section_gust_force)")
+    return {**mats, "gust": {**gust, "force": force()}, "reference_length": mats.get("reference_length", b)}
+
+
 def typical_section(*, a: float, e: float, mu: float, r2: float, sigma: float,
-                    aero: str = "steady", lags: int | None = None) -> WingModel:
+                    aero: str = "steady", lags: int | None = None, gust: Mapping[str, Any] | None = None,
+                    ) -> WingModel:
     """The typical section in Hodges & Pierce's nondimensional form.
 
     States ``q = [h/b, theta]``; the model's time is ``omega_theta t`` and its speed is
@@ -172,6 +188,11 @@ def typical_section(*, a: float, e: float, mu: float, r2: float, sigma: float,
         (:func:`wingrs.aero.fit_theodorsen`).
     lags : int, optional
         Number of lag terms of ``"theodorsen-rfa"`` (1 .. 8, default 4).
+    gust : dict, optional
+        A gust input for the model (:attr:`wingrs.WingModel.gust`): ``sigma_w`` and ``L_w``, and
+        optionally ``kussner``, ``form``, ``speeds`` (the fields of a model file's ``[gust]`` table);
+        the ``force`` is the section's, :func:`wingrs.models.section_gust_force`, so the model's gust
+        loads are those of :func:`wingrs.models.section_gust` (reference length 1). Default: none.
 
     Returns
     -------
@@ -189,7 +210,8 @@ def typical_section(*, a: float, e: float, mu: float, r2: float, sigma: float,
     """
     approx = _approximation(aero, lags)
     av, xt, muv, r2v, sv = _check(a, e, mu, r2, sigma)
-    mats = _nondimensional(av, xt, muv, r2v, sv, aero, approx)
+    mats = _with_gust(_nondimensional(av, xt, muv, r2v, sv, aero, approx), gust,
+                      lambda: section_gust_force(a=av, mu=muv), 1.0)
     return WingModel(
         **mats, name=f"typical section ({aero})", dofs=["h/b", "theta"],
         inputs=["F_h/(m b omega_theta^2)", "M_P/(m b^2 omega_theta^2)"],
@@ -237,7 +259,8 @@ class _SI:
 
 
 def typical_section_si(*, b: float, mass: float, inertia: float, k_h: float, k_theta: float, a: float,
-                       e: float, rho: float, aero: str = "steady", lags: int | None = None) -> WingModel:
+                       e: float, rho: float, aero: str = "steady", lags: int | None = None,
+                       gust: Mapping[str, Any] | None = None) -> WingModel:
     """The typical section in SI units, per unit span.
 
     The same equations as :func:`typical_section` (same source), dimensional:
@@ -271,6 +294,9 @@ def typical_section_si(*, b: float, mass: float, inertia: float, k_h: float, k_t
         Aerodynamic model (as in :func:`typical_section`).
     lags : int, optional
         Number of lag terms of ``"theodorsen-rfa"``.
+    gust : dict, optional
+        A gust input (as in :func:`typical_section`; ``sigma_w`` in m/s, ``L_w`` in m) whose loads
+        are those of :func:`wingrs.models.section_gust_si` (reference length ``b``).
 
     Returns
     -------
@@ -279,7 +305,8 @@ def typical_section_si(*, b: float, mass: float, inertia: float, k_h: float, k_t
     approx = _approximation(aero, lags)
     si = _SI(b, mass, inertia, k_h, k_theta, rho)
     av, xt, muv, r2v, sv = _check(a, e, si.mu, si.r2, si.sigma)
-    mats = si.convert(_nondimensional(av, xt, muv, r2v, sv, aero, approx))
+    mats = _with_gust(si.convert(_nondimensional(av, xt, muv, r2v, sv, aero, approx)), gust,
+                      lambda: section_gust_force_si(b=si.b, rho=si.rho, a=av), si.b)
     return WingModel(
         **mats, name=f"typical section, SI ({aero})", dofs=["h", "theta"],
         inputs=["F_h (N/m)", "M_P (N m/m)"], units={"speed": "m/s", "length": "m", "time": "s"},

@@ -20,10 +20,24 @@ speed_range = [low, high] (flutter and divergence searches end at high), [units]
 Unsteady aerodynamics (optional): reference_length = b (a top-level field, before the tables)
 and one [[lags]] table per lag term v^2 D s / (s + beta v / b), with beta = ... (> 0) and
 D = [[...]] (m x m), or E (m x r) and F (r x m) with D = E F.
+Gust input (optional; `wingrs report` compares Dryden and von Karman turbulence with it): a
+[gust] table with force = [...] (m entries: the gust loads are f = v force Psi(s b / v) w_g,
+force per unit gust angle of attack w_g / v per v^2), sigma_w (gust intensity, speed unit),
+L_w (scale length, length unit), kussner = true (Psi = Kussner's approximation, needs
+reference_length) or false (Psi = 1), form = "MIL-HDBK-1797" (L = 2 L_w) or "MIL-F-8785C"
+(L = L_w), and optionally speeds = [...] (> 0) to compare at.
 
 This template is Hodges & Pierce's typical section (Introduction to Structural Dynamics
 and Aeroelasticity, 2nd ed., chapter 5) with steady aerodynamics in nondimensional form:
-it flutters at v = U/(b omega_theta) = 1.843 and diverges at v = 2.828."""
+it flutters at v = U/(b omega_theta) = 1.843 and diverges at v = 2.828. Its gust force is
+the section's lift 2 pi rho U b w_g at the quarter chord (wingrs.models.section_gust_force);
+sigma_w = 0.02 and L_w = 250 are example values (about 1 m/s and 250 m for a semichord
+b = 1 m and omega_theta = 50 rad/s): edit them. Undamped and with steady aerodynamics the
+section's poles lie on the imaginary axis below flutter, so it has no stationary gust response
+until damping (A1, B) or unsteady aerodynamics (lags) are added."""
+
+#: The template's example turbulence (nondimensional: speed b omega_theta, length b).
+EXAMPLE_TURBULENCE = {"sigma_w": 0.02, "L_w": 250.0}
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -39,7 +53,7 @@ def template() -> str:
     from ..modelfile import to_toml
     from ..models import HODGES_PIERCE_EXAMPLE, typical_section
 
-    data = typical_section(**HODGES_PIERCE_EXAMPLE).to_dict()
+    data = typical_section(**HODGES_PIERCE_EXAMPLE, gust=EXAMPLE_TURBULENCE).to_dict()
     data["matrices"] = {k: [[float(f"{x:.12g}") for x in row] for row in v] for k, v in data["matrices"].items()}
     data.update(name="my wing", design_speed=1.0, speed_range=[0.0, 5.0])
     return to_toml(data, header=HEADER)

@@ -2,7 +2,8 @@
 
 Holds: the subcommand's arguments and their checks (before any long work: exit 2 with one
 line for a bad ``--runs``, ``--format``, output path or model). ``--model thesis`` is the
-thesis wing; a file needs ``WingModel.from_file``. May import: ``wingrs.report`` and
+thesis wing; a file needs ``WingModel.from_file``; a model's gust input (the ``[gust]`` table) becomes
+the report's turbulence comparison. May import: ``wingrs.report`` and
 ``wingrs.model`` (lazily) and ``wingrs.cli._common``.
 """
 
@@ -47,7 +48,7 @@ def _load(spec: str) -> object:
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
     from .._validation import as_int
-    from ..report import check_output, model_report
+    from ..report import Turbulence, check_output, model_report
     from ..report.generic import default_designs, default_settings
     from .reproduce import _int
 
@@ -57,8 +58,12 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     settings = default_settings(model, runs, seed)  # type: ignore[arg-type]
     designs, skipped = default_designs(model, settings.v_design)  # type: ignore[arg-type]
+    turbulence = Turbulence.from_model(model)  # type: ignore[arg-type]
     rep = model_report(model, out, designs, settings, fmt=args.format,  # type: ignore[arg-type]
-                       skipped=skipped, progress=False if args.quiet else None)
+                       skipped=skipped, progress=False if args.quiet else None, turbulence=turbulence)
+    if turbulence is None and args.model != "thesis":
+        print(f"{args.model}: no [gust] table, so no turbulence comparison (add one with force, sigma_w and L_w; "
+              "`wingrs init` writes an example)")
     for label, why in skipped.items():
         print(f"{label}: not designed ({why})")
     print(f"wrote {rep.report_path} ({time.perf_counter() - t0:.1f} s)")

@@ -4,22 +4,24 @@ Holds: :class:`Turbulence` (a gust input: loads per speed, intensity, scale leng
 (the response RMS of one system to one spectrum at one speed), :class:`UnsteadyStudy` and
 :func:`study_unsteady`: for a model with aerodynamic lag states, the V-g / V-omega diagram of its
 state space (q, q', lag states) beside the p-k method on the same aerodynamics (and on a
-user-supplied frequency-domain model, e.g. the exact Theodorsen function); with a gust input, the RMS
-response of the open loop and of each design under Dryden and von Karman turbulence, from the
-Lyapunov equation of the loop with the shaping filter appended (exact for the linear model; no
-sampling). May import: numpy, scipy (lazily), ``wingrs.aero``, ``wingrs.model``, ``wingrs.lti``,
-``wingrs.errors`` and ``wingrs.report`` (study).
+user-supplied frequency-domain model, e.g. the exact Theodorsen function); with a gust input (of any
+model, with lags or not; :meth:`Turbulence.from_model` reads a model's own), the RMS response of the
+open loop and of each design under Dryden and von Karman turbulence, from the Lyapunov equation of
+the loop with the shaping filter appended (exact for the linear model; no sampling).
+May import: numpy, scipy (lazily), ``wingrs.aero``, ``wingrs.model``, ``wingrs.lti``, ``wingrs.errors``
+and ``wingrs.report`` (study).
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from ..aero import FlutterDiagram, dryden, pk_flutter, state_space_diagram, von_karman, with_gust
+from ..aero import FlutterDiagram, dryden, gust_loads, pk_flutter, state_space_diagram, von_karman, with_gust
 from ..errors import InputError
 from ..lti import StateSpace
 from ..model import WingModel
@@ -56,6 +58,27 @@ class Turbulence:
     speeds: tuple[float, ...] | None = None
     form: str = "MIL-HDBK-1797"
 
+    @classmethod
+    def from_model(cls, model: WingModel) -> Turbulence | None:
+        """The turbulence of a model's gust input (:attr:`wingrs.WingModel.gust`, a model file's
+        ``[gust]`` table), loads by :func:`wingrs.aero.gust_loads`; None for a model without one.
+
+        Parameters
+        ----------
+        model : WingModel
+            The wing.
+        """
+        g = getattr(model, "gust", None)
+        if g is None:
+            return None
+        return cls(functools.partial(_model_gust_loads, model), g.sigma_w, g.L_w, g.speeds, g.form)
+
+
+def _model_gust_loads(model: WingModel, v: float) -> StateSpace:
+    g = model.gust
+    assert g is not None  # from_model checked it
+    return gust_loads(g.force, v, model.reference_length, kussner=g.kussner, outputs=model.inputs)
+
 
 @dataclass(frozen=True)
 class GustRow:
@@ -91,10 +114,11 @@ class UnsteadyStudy:
 
     Attributes
     ----------
-    state_space : FlutterDiagram
-        Poles of the model with its lag states against speed.
-    pk : FlutterDiagram
-        The p-k method on the model's own aerodynamic terms at ``s = i k v / b``.
+    state_space : FlutterDiagram or None
+        Poles of the model with its lag states against speed (None: a model without lags studied
+        for turbulence only).
+    pk : FlutterDiagram or None
+        The p-k method on the model's own aerodynamic terms at ``s = i k v / b`` (None likewise).
     exact : FlutterDiagram or None
         The p-k method on a frequency-domain model given by the user (e.g. the exact Theodorsen function).
     exact_label : str
@@ -104,8 +128,8 @@ class UnsteadyStudy:
     gust : list of GustRow
     """
 
-    state_space: FlutterDiagram
-    pk: FlutterDiagram
+    state_space: FlutterDiagram | None
+    pk: FlutterDiagram | None
     exact: FlutterDiagram | None
     exact_label: str
     lags: int
@@ -154,7 +178,10 @@ def _gust(model: WingModel, designs: Mapping[str, Any], s: StudySettings, t: Tur
 def study_unsteady(model: WingModel, designs: Mapping[str, Any], settings: StudySettings,
                    frequency_model: Any = None, turbulence: Turbulence | None = None,
                    points: int = 80) -> UnsteadyStudy | None:
-    """The unsteady-aerodynamics and turbulence part of a model report (None for a model without lags).
+    """The unsteady-aerodynamics and turbulence part of a model report.
+
+    None for a model without lags, frequency model or turbulence; without lags and frequency model
+    only the turbulence part is computed (``state_space`` and ``pk`` are None).
 
     Parameters
     ----------
@@ -176,14 +203,17 @@ def study_unsteady(model: WingModel, designs: Mapping[str, Any], settings: Study
     -------
     UnsteadyStudy or None
     """
-    if not model.lags and frequency_model is None:
-        return None
     if turbulence is not None and not isinstance(turbulence, Turbulence):
         raise InputError(f"`turbulence` must be a wingrs.report.Turbulence; got {type(turbulence).__name__}")
+    diagrams = bool(model.lags) or frequency_model is not None
+    if not diagrams and turbulence is None:
+        return None
+    label = getattr(frequency_model, "name", "") or "a frequency-domain model"
+    gust = _gust(model, designs, settings, turbulence) if turbulence is not None else []
+    if not diagrams:
+        return UnsteadyStudy(None, None, None, label, 0, turbulence, gust)
     vs = np.linspace(settings.v_max / points, settings.v_max, points)
     ss = state_space_diagram(model, np.concatenate([[0.0], vs]))
     pk = pk_flutter(model, vs)
     exact = pk_flutter(frequency_model, vs) if frequency_model is not None else None
-    label = getattr(frequency_model, "name", "") or "a frequency-domain model"
-    gust = _gust(model, designs, settings, turbulence) if turbulence is not None else []
     return UnsteadyStudy(ss, pk, exact, label, len(model.lags), turbulence, gust)

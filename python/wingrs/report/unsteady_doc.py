@@ -33,9 +33,8 @@ def _speed_text(d: FlutterDiagram, unit: str, funit: str) -> str:
     return f"none below {fmt(float(np.nanmax(d.speed)), 4)} {unit}"
 
 
-def _draw_vg(fig: Any, s: ModelStudy, u: UnsteadyStudy) -> None:
+def _draw_vg(fig: Any, s: ModelStudy, u: UnsteadyStudy, ss: FlutterDiagram) -> None:
     ax_g, ax_w = fig.subplots(1, 2)
-    ss = u.state_space
     for j in range(ss.n_modes):
         c = f"C{j}"
         ax_g.plot(ss.speed[:, j], ss.g[:, j], color=c, lw=1.4, label=f"state space, mode {j + 1}")
@@ -77,17 +76,20 @@ def unsteady_figures(s: ModelStudy, u: UnsteadyStudy, prefix: str = "U") -> dict
     -------
     dict
     """
+    ss = u.state_space
+    if ss is None:
+        return {}
     key = f"{prefix}.1"
     title = ("Damping and frequency against speed: the state space with its aerodynamic lag states (lines) and the "
              "p-k method (markers) on the same axes; the dashed line is the state-space flutter speed")
-    return {key: FigureSpec(key, title, lambda fig: _draw_vg(fig, s, u), size=(9.0, 3.8))}
+    return {key: FigureSpec(key, title, lambda fig: _draw_vg(fig, s, u, ss), size=(9.0, 3.8))}
 
 
-def _flutter_rows(s: ModelStudy, u: UnsteadyStudy) -> list[list[Cell]]:
+def _flutter_rows(s: ModelStudy, u: UnsteadyStudy, ss: FlutterDiagram) -> list[list[Cell]]:
     unit = s.settings.units.speed
-    ref = u.state_space.flutter.speed
+    ref = ss.flutter.speed
     rows: list[list[Cell]] = []
-    for name, d in (("state space with lag states (eigenvalues)", u.state_space),
+    for name, d in (("state space with lag states (eigenvalues)", ss),
                     ("p-k method, the model's own aerodynamic terms at s = i k v / b", u.pk),
                     (f"p-k method, {u.exact_label}", u.exact)):
         if d is None:
@@ -103,8 +105,11 @@ def _flutter_rows(s: ModelStudy, u: UnsteadyStudy) -> list[list[Cell]]:
 def _gust_blocks(s: ModelStudy, u: UnsteadyStudy) -> list[Block]:
     t = u.turbulence
     if t is None:
-        return [Paragraph("No gust input was given with this model, so there is no turbulence comparison (pass "
-                          "turbulence=wingrs.report.Turbulence(...) to wingrs.report.model_report).")]
+        return [Paragraph("No gust input was given with this model, so there is no turbulence comparison. Add a "
+                          "[gust] table to the model file (force = the m gust forces per unit gust angle of attack "
+                          "per v^2, sigma_w, L_w; `wingrs init` writes an example, the format is in "
+                          "wingrs.modelfile), or pass turbulence=wingrs.report.Turbulence(...) to "
+                          "wingrs.report.model_report.")]
     units = s.settings.units
     length = (getattr(s.model, "units", {}) or {}).get("length", "model length units")
     head = ["system", f"speed ({units.speed})", "spectrum", "RMS of the outputs", "RMS of w_g (check)"]
@@ -139,21 +144,28 @@ def unsteady_section(s: ModelStudy, u: UnsteadyStudy, specs: dict[str, FigureSpe
     -------
     Section
     """
+    gust = Section("Turbulence: Dryden against von Karman", _gust_blocks(s, u), anchor="turbulence")
+    if u.state_space is None or u.pk is None:
+        return gust
     intro = Paragraph(f"The model has {u.lags} aerodynamic lag term(s), realised as lag states whose poles scale "
                       "with speed. The flutter speed is found twice: from the eigenvalues of the state space with "
                       "the lag states, and by the p-k method, which iterates p on the aerodynamic terms evaluated "
                       "at harmonic motion; on the same aerodynamics the two agree at the crossing.")
     flutter = Table(["method", "flutter speed", f"frequency at flutter ({_freq_unit(s)})", "against the state space"],
-                    _flutter_rows(s, u))
+                    _flutter_rows(s, u, u.state_space))
     key = f"{prefix}.1"
-    gust = Section("Turbulence: Dryden against von Karman", _gust_blocks(s, u), anchor="turbulence")
     return Section("Unsteady aerodynamics: state space and p-k", [intro, flutter, Figure(specs[key], key)],
                    [gust], anchor="unsteady")
 
 
 def unsteady_summary(s: ModelStudy, u: UnsteadyStudy) -> Paragraph:
-    """One paragraph for the report's summary: the flutter speeds of both methods."""
+    """One paragraph for the report's summary: the flutter speeds of both methods (or the turbulence)."""
     unit, funit = s.settings.units.speed, _freq_unit(s)
+    if u.state_space is None or u.pk is None:
+        t = u.turbulence
+        what = "" if t is None else f" (sigma_w = {fmt(t.sigma_w, 4)} {unit}, L_w = {fmt(t.L_w, 4)})"
+        return Paragraph(f"Turbulence{what}: the stationary RMS response of the open loop and of each design under "
+                         "Dryden and von Karman gusts is in the turbulence section.")
     parts = [f"state space with lag states {_speed_text(u.state_space, unit, funit)}",
              f"p-k on the same aerodynamics {_speed_text(u.pk, unit, funit)}"]
     if u.exact is not None:
@@ -163,7 +175,9 @@ def unsteady_summary(s: ModelStudy, u: UnsteadyStudy) -> Paragraph:
 
 def unsteady_json(u: UnsteadyStudy) -> dict[str, Any]:
     """The numbers of the unsteady part for ``report.json``."""
-    return {"lags": u.lags, "flutter_state_space": u.state_space.flutter.speed, "flutter_pk": u.pk.flutter.speed,
+    return {"lags": u.lags,
+            "flutter_state_space": None if u.state_space is None else u.state_space.flutter.speed,
+            "flutter_pk": None if u.pk is None else u.pk.flutter.speed,
             "flutter_pk_exact": None if u.exact is None else u.exact.flutter.speed,
             "gust": [{"system": r.system, "v": r.v, "spectrum": r.spectrum, "stable": r.stable,
                       "rms": dict(zip(r.outputs, r.rms.tolist(), strict=True)), "w_g_rms": r.w_g_rms}

@@ -156,9 +156,9 @@ def _checked(fields: Mapping[str, Any], prefix: str) -> dict[str, Any]:
         out["form"] = f
     if fields.get("speeds") is not None:
         vs = _list_of_numbers(fields["speeds"], f"{prefix}speeds", MAX_GUST_SPEEDS)
-        if vs.size == 0 or np.any(vs <= 0):
-            bad = "empty" if vs.size == 0 else f"{vs[vs <= 0][0]!r}"
-            raise InputError(f"`{prefix}speeds` must be speeds > 0 (the turbulence filters need v > 0); got {bad}")
+        if np.any(vs <= 0):
+            raise InputError(f"`{prefix}speeds` must be speeds > 0 (the turbulence filters need v > 0); "
+                             f"got {float(vs[vs <= 0][0])}")
         out["speeds"] = tuple(float(v) for v in vs)
     return out
 

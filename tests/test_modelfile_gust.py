@@ -396,3 +396,17 @@ def test_turbulence_from_model():
     assert (t.sigma_w, t.L_w, t.speeds, t.form) == (0.5, 9.0, (1.0,), "MIL-HDBK-1797")
     assert _same(t.loads(1.3), section_gust(a=HP["a"], mu=HP["mu"], V=1.3))
     assert wingrs.GustInput is GustInput
+
+
+def test_analyze_prints_the_gust_input(tmp_path, capsys):
+    path = tmp_path / "wing.toml"
+    typical_section(**HP, gust={"sigma_w": 0.02, "L_w": 250.0, "kussner": False}).to_file(path)
+    assert main(["analyze", "--model", str(path)]) == 0
+    assert "gust input: force [-0.1, 0.03] per unit gust angle of attack per v^2 (quasi-steady), sigma_w 0.02, " \
+        "L_w 250 (MIL-HDBK-1797)" in capsys.readouterr().out
+    assert main(["analyze", "--model", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["gust"] == {"force": [-0.1, 0.03], "sigma_w": 0.02, "L_w": 250.0,
+                                                           "kussner": False, "form": "MIL-HDBK-1797"}
+    typical_section(**HP).to_file(path)
+    assert main(["analyze", "--model", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["gust"] is None

@@ -1,7 +1,8 @@
 """``wingrs analyze``: the open-loop picture of a wing model (a user's file, or the thesis wing when asked).
 
 ``--model FILE`` or ``--thesis`` is required: nothing falls back to the thesis wing unasked.
-May import: ``wingrs.model``, ``wingrs.thesis`` (lazily), ``wingrs.cli._args``.
+May import: ``wingrs.model``, ``wingrs.gustinput``, ``wingrs.thesis`` (lazily), ``wingrs.cli._args``. A model's
+gust input is printed with it.
 """
 
 from __future__ import annotations
@@ -54,6 +55,10 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         out = res.to_dict()
         out["which_model"] = which
+        from ..gustinput import gust_to_dict
+
+        g = getattr(model, "gust", None)
+        out["gust"] = None if g is None else gust_to_dict(g, plain=True)
         json.dump(out, sys.stdout, indent=2)
         sys.stdout.write("\n")
     else:
@@ -64,6 +69,11 @@ def run(args: argparse.Namespace) -> int:
         lags = (f", {len(model.lags)} aerodynamic lag terms ({model.n_states} states, reference length "
                 f"{model.reference_length:g})" if model.lags else "")
         print(f"{model.name}: m = {model.size}{lags}")
+        g = getattr(model, "gust", None)
+        if g is not None:
+            print(f"gust input: force {[float(f'{x:.6g}') for x in g.force]} per unit gust angle of attack per v^2 "
+                  f"({'Kussner build-up' if g.kussner else 'quasi-steady'}), sigma_w {g.sigma_w:g}, L_w {g.L_w:g} "
+                  f"({g.form}); `wingrs report --model` compares Dryden and von Karman turbulence")
         print(res.to_text())
         print(f"(computed in {time.perf_counter() - t0:.3f} s)")
     return 0

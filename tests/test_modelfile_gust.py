@@ -410,3 +410,18 @@ def test_analyze_prints_the_gust_input(tmp_path, capsys):
     typical_section(**HP).to_file(path)
     assert main(["analyze", "--model", str(path), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["gust"] is None
+
+
+def test_an_undamped_model_below_flutter_has_no_stationary_gust_response():
+    """Its axis poles round to either side (with numpy's eigenvalues max Re p < 0 at 8 of these 120 speeds
+    on the machine this was written on); by the shared rule (wingrs.verdict) it is marginal at every one,
+    so no RMS is computed from a near-singular Lyapunov solve."""
+    from wingrs.report import Turbulence, study_unsteady
+    from wingrs.report.generic import default_settings
+
+    w = typical_section(**HP, gust={"sigma_w": 0.02, "L_w": 250.0})
+    speeds = tuple(float(v) for v in np.linspace(0.01, 1.8, 120))
+    u = study_unsteady(w, {}, default_settings(w, runs=2), turbulence=Turbulence(Turbulence.from_model(w).loads,
+                                                                                 0.02, 250.0, speeds))
+    assert len(u.gust) == 2 * len(speeds)
+    assert not any(r.stable for r in u.gust) and all(np.isnan(r.rms).all() for r in u.gust)

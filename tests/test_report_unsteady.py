@@ -85,7 +85,7 @@ def test_unstable_loop_has_no_stationary_response_and_says_so(report):
     unstable = [r for r in data if not r["stable"]]
     assert all(all(np.isnan(x) for x in r["rms"].values()) for r in unstable)
     if unstable:
-        assert "unstable: no stationary response" in html
+        assert "not asymptotically stable (unstable or marginal): no stationary response" in html
 
 
 def test_model_without_lags_has_no_unsteady_part():

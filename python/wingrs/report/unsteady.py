@@ -8,8 +8,8 @@ user-supplied frequency-domain model, e.g. the exact Theodorsen function); with 
 model, with lags or not; :meth:`Turbulence.from_model` reads a model's own), the RMS response of the
 open loop and of each design under Dryden and von Karman turbulence, from the Lyapunov equation of
 the loop with the shaping filter appended (exact for the linear model; no sampling).
-May import: numpy, scipy (lazily), ``wingrs.aero``, ``wingrs.model``, ``wingrs.lti``, ``wingrs.errors``
-and ``wingrs.report`` (study).
+May import: numpy, scipy (lazily), ``wingrs.aero``, ``wingrs.model``, ``wingrs.lti``, ``wingrs.errors``,
+``wingrs.verdict`` and ``wingrs.report`` (study).
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from ..aero import FlutterDiagram, dryden, gust_loads, pk_flutter, state_space_d
 from ..errors import InputError
 from ..lti import StateSpace
 from ..model import WingModel
+from ..verdict import stability_verdict
 from .study import StudySettings
 
 __all__ = ["Turbulence", "GustRow", "UnsteadyStudy", "study_unsteady", "SPECTRA"]
@@ -91,7 +92,8 @@ class GustRow:
     v : float
     spectrum : str
     stable : bool
-        False: no stationary response (RMS NaN).
+        False: no stationary response (RMS NaN): the loop is unstable or marginal (poles on the
+        imaginary axis by the rule of :mod:`wingrs.verdict`).
     outputs : list of str
     rms : ndarray
         RMS of each output (deflections, then the actuator forces of a closed loop).
@@ -155,7 +157,9 @@ def _gust_row(name: str, sys: StateSpace, into: list[str], outputs: list[str], v
               t: Turbulence) -> GustRow:
     filt = SPECTRA[spectrum](t.sigma_w, t.L_w, v, form=t.form)
     chain = with_gust(sys, filt, t.loads(v), into=into)
-    if np.max(np.linalg.eigvals(sys.A).real, initial=-np.inf) >= 0:
+    # the one stability rule: a marginal loop (an undamped structure below flutter, whose axis poles
+    # may round to either side) has no stationary response, and its Lyapunov solve would be garbage
+    if sys.nstates and stability_verdict(np.linalg.eigvals(sys.A)) != "stable":
         return GustRow(name, v, spectrum, False, outputs, np.full(len(outputs), np.nan), np.nan)
     rms = _rms(chain, [*outputs, "w_g"], "gust noise")
     return GustRow(name, v, spectrum, True, outputs, rms[:-1], float(rms[-1]))

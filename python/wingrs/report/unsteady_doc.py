@@ -116,7 +116,7 @@ def _gust_blocks(s: ModelStudy, u: UnsteadyStudy) -> list[Block]:
     rows: list[list[Cell]] = []
     for r in u.gust:
         val = ", ".join(f"{o} {fmt(x, 4)}" for o, x in zip(r.outputs, r.rms, strict=True)) if r.stable \
-            else "unstable: no stationary response"
+            else "not asymptotically stable (unstable or marginal): no stationary response"
         rows.append([r.system, fmt(r.v, 4), r.spectrum, val, fmt(r.w_g_rms, 5) if r.stable else ""])
     text = (f"Vertical gust of intensity sigma_w = {fmt(t.sigma_w, 4)} ({units.speed}) and scale length L_w = "
             f"{fmt(t.L_w, 4)} ({length}; {t.form} convention), shaped from white noise by the Dryden filter and by the "

@@ -331,7 +331,7 @@ def test_cli_report_turbulence_equals_an_independent_lyapunov_solve(tmp_path, ca
             r = next(x for x in rows if x["system"] == "open loop" and x["v"] == V and x["spectrum"] == spectrum)
             assert r["stable"]  # below Jones' flutter speed 2.170: the open loop is damped by its aerodynamics
             want = _open_loop_rms(w.state_space(V), force, V, make(0.02, 250.0, V))
-            np.testing.assert_allclose([r["rms"]["h/b"], r["rms"]["theta"]], want, rtol=1e-9)
+            np.testing.assert_allclose([r["rms"]["h/b"], r["rms"]["theta"]], want, rtol=1e-11)  # agree to ~1e-14
             checked += 1
     assert checked == 4
     assert next(x for x in rows if x["spectrum"] == "Dryden")["w_g_rms"] == pytest.approx(0.02, rel=1e-9)

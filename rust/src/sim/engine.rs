@@ -13,7 +13,9 @@
 
 use super::guard::Analysis;
 use super::isa::Isa;
-use super::kernel::{panels, run_chunk, Chunk, Control, Ctx, Lane, RunStatus, LANES};
+use super::kernel::{
+    panel_rows, panels, run_chunk, Chunk, Control, Ctx, Drive, Lane, RunStatus, LANES,
+};
 use super::sink::{SummarySink, TrajSink};
 use super::spec::{Batch, Output};
 use crate::error::{CoreError, CoreResult};
@@ -61,42 +63,66 @@ pub fn buffer<T: Clone>(len: usize, fill: T, what: &str) -> CoreResult<Vec<T>> {
     Ok(v)
 }
 
-fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize]) -> Ctx<'a> {
+/// The input channels a batch drives (steps, an input array or noise), in order.
+fn drives(batch: &Batch) -> Vec<Drive> {
+    let p = batch.sys.p;
+    let noisy: Vec<usize> = batch
+        .inputs
+        .noise
+        .iter()
+        .flat_map(|ns| ns.active())
+        .map(|(c, _)| c)
+        .collect();
+    (0..p)
+        .map(|c| Drive {
+            channel: c,
+            steps: batch
+                .inputs
+                .steps
+                .iter()
+                .filter(|s| s.channel == c)
+                .map(|s| (s.amplitude, s.first_step, s.run))
+                .collect(),
+            noise: noisy.iter().position(|&n| n == c),
+        })
+        .filter(|d| batch.inputs.array.is_some() || !d.steps.is_empty() || d.noise.is_some())
+        .collect()
+}
+
+fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize], isa: Isa) -> Ctx<'a> {
     let sys = batch.sys;
     let (n, p) = (sys.n, sys.p);
-    let mut pg = Vec::with_capacity(n * (n + p));
-    for i in 0..n {
-        pg.extend_from_slice(&an.map.phi[i * n..(i + 1) * n]);
-        pg.extend_from_slice(&an.map.gamma[i * p..(i + 1) * p]);
-    }
+    let drive = drives(batch);
+    let cols: Vec<usize> = drive.iter().map(|d| d.channel).collect();
+    let pa = cols.len();
     let k = observed.len();
-    let mut csel = Vec::with_capacity(k * n);
-    let mut dsel = Vec::with_capacity(k * p);
-    for &c in observed {
-        csel.extend_from_slice(&sys.c[c * n..(c + 1) * n]);
-        dsel.extend_from_slice(&sys.d[c * p..(c + 1) * p]);
+    // [Phi Gamma; C 0] on [x; w_driven], row-major
+    let mut fused = Vec::with_capacity((n + k) * (n + pa));
+    for i in 0..n {
+        fused.extend_from_slice(&an.map.phi[i * n..(i + 1) * n]);
+        fused.extend(cols.iter().map(|&c| an.map.gamma[i * p + c]));
     }
-    let steps = batch
-        .inputs
-        .steps
-        .iter()
-        .map(|s| (s.channel, s.amplitude, s.first_step, s.run))
-        .collect();
+    let mut dsel = Vec::with_capacity(k * pa);
+    for &o in observed {
+        fused.extend_from_slice(&sys.c[o * n..(o + 1) * n]);
+        fused.extend(std::iter::repeat_n(0.0, pa));
+        dsel.extend(cols.iter().map(|&c| sys.d[o * p + c]));
+    }
     let mode_rows = an.guard.rows.len() / n.max(1);
+    let rb = panel_rows(isa);
     let mut c = Ctx {
         n,
         p,
         k,
-        step_panels: panels(&pg, n, n + p),
-        out_panels: panels(&csel, k, n),
+        drive,
+        fused_panels: panels(&fused, n + k, n + pa, rb),
         out_d_panels: if dsel.iter().any(|x| *x != 0.0) {
-            panels(&dsel, k, p)
+            panels(&dsel, k, pa, rb)
         } else {
             Vec::new()
         },
-        mode_panels: panels(&an.guard.rows, mode_rows, n),
+        mode_panels: panels(&an.guard.rows, mode_rows, n, rb),
         mode_rows,
-        steps,
         batch,
         guard: &an.guard,
         check_every: 1,
@@ -107,7 +133,7 @@ fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize]) -> Ctx<'a
 
 /// Multiply-adds of a whole batch (for the caller's choice of polling).
 pub fn work(batch: &Batch, an: &Analysis) -> u64 {
-    let c = ctx(batch, an, &batch.output.observed());
+    let c = ctx(batch, an, &batch.output.observed(), Isa::Portable);
     (c.work_per_run_step() as u64)
         .saturating_mul(batch.spec.runs as u64)
         .saturating_mul(batch.spec.n_steps as u64)
@@ -150,7 +176,7 @@ pub fn run_summary(
     let pos = |c: &usize| observed.iter().position(|o| o == c).unwrap_or(0);
     let energy_idx: Vec<usize> = energy.iter().map(pos).collect();
     let stat_idx: Vec<usize> = stats.iter().map(pos).collect();
-    let ctx = ctx(batch, an, &observed);
+    let ctx = ctx(batch, an, &observed, isa);
     let r = batch.spec.runs;
     let (ns, n) = (stats.len(), batch.sys.n);
     let n_trace = batch
@@ -230,7 +256,7 @@ pub fn run_trajectories(
             msg: "run_trajectories needs a trajectory output".into(),
         });
     };
-    let ctx = ctx(batch, an, channels);
+    let ctx = ctx(batch, an, channels, isa);
     let decimate = *decimate;
     let n_times = batch.spec.n_steps / decimate + 1;
     let k = channels.len();

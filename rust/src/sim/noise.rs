@@ -8,9 +8,15 @@
 //! channel with a non-zero standard deviation draws one value per hold
 //! interval, in channel order.
 //!
-//! Imports: `error`, `sim::normal`.
+//! The step loop draws through [`GroupNoise`]: the runs of a group draw at
+//! the same steps, so their values are kept lane by lane (a batch of each
+//! run's stream transposed into one [`Lane`] per value) and a draw is one
+//! vector multiply, with the same values, in the same order, as [`RunNoise`].
+//!
+//! Imports: `error`, `sim::normal`, `sim::lane`.
 
-use super::normal::NormalStream;
+use super::lane::{Lane, LANES};
+use super::normal::{NormalStream, BATCH};
 use crate::error::{CoreError, CoreResult};
 
 /// Held Gaussian white noise: `std[c]` per input channel, a new value every `hold` steps.
@@ -106,9 +112,124 @@ impl RunNoise {
     }
 }
 
+/// The noise sources of one group of runs (at most [`LANES`]), drawn in lockstep.
+///
+/// Lane `l` holds the values of run `run0 + l`'s stream, exactly those a
+/// [`RunNoise`] of that run gives, step by step; unused lanes hold zeros.
+pub struct GroupNoise {
+    streams: Vec<NormalStream>,
+    active: Vec<(usize, f64)>,
+    hold: usize,
+    countdown: usize,
+    /// `buf[i][l]`: value `i` of lane `l`'s current batch.
+    buf: Vec<Lane>,
+    pos: usize,
+    /// Current held values, one lane vector per active channel.
+    held: Vec<Lane>,
+}
+
+impl GroupNoise {
+    /// The noise of runs `first .. first + lanes` of stream family `seed`.
+    pub fn new(spec: &NoiseSpec, seed: u64, first: u64, lanes: usize) -> Self {
+        debug_assert!(lanes <= LANES);
+        let active = spec.active();
+        GroupNoise {
+            streams: (0..lanes as u64)
+                .map(|l| NormalStream::new(seed, first + l))
+                .collect(),
+            held: vec![[0.0; LANES]; active.len()],
+            active,
+            hold: spec.hold,
+            countdown: 0,
+            buf: vec![[0.0; LANES]; BATCH],
+            pos: BATCH,
+        }
+    }
+
+    /// The next batch of every lane's stream, transposed into `buf`.
+    fn refill(&mut self) {
+        let mut one = [0.0; BATCH];
+        for (l, st) in self.streams.iter_mut().enumerate() {
+            st.fill(&mut one);
+            for (b, v) in self.buf.iter_mut().zip(one.iter()) {
+                b[l] = *v;
+            }
+        }
+        self.pos = 0;
+    }
+
+    /// Move to the next step (the first call is step 0): new values are drawn
+    /// at the start of each hold interval.
+    #[inline(always)]
+    pub fn advance(&mut self) {
+        if self.countdown == 0 {
+            for a in 0..self.active.len() {
+                if self.pos == BATCH {
+                    self.refill();
+                }
+                let s = self.active[a].1;
+                let v = self.buf[self.pos];
+                self.held[a] = v.map(|x| s * x);
+                self.pos += 1;
+            }
+            self.countdown = self.hold;
+        }
+        self.countdown -= 1;
+    }
+
+    /// The values held on the `a`-th active channel (channels in increasing order).
+    #[inline(always)]
+    pub fn held(&self, a: usize) -> &Lane {
+        &self.held[a]
+    }
+
+    /// Move to the next step and add its noise to `w` (one lane vector per channel).
+    #[cfg(test)]
+    pub fn add_next(&mut self, w: &mut [Lane]) {
+        self.advance();
+        for (h, (c, _)) in self.held.iter().zip(&self.active) {
+            for l in 0..LANES {
+                w[*c][l] += h[l];
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_group_draws_what_its_runs_draw_alone() {
+        // several holds, channel sets and group sizes, across batch refills
+        for (std, hold, lanes) in [
+            (vec![1.0, 2.0], 1usize, LANES),
+            (vec![0.5, 0.0, 3.0], 3, 5),
+            (vec![1.5], 7, 1),
+            (vec![0.0, 1.0, 1.0, 0.25, 2.0], 2, 8),
+        ] {
+            let p = std.len();
+            let spec = NoiseSpec { std, hold };
+            let (seed, first) = (11u64, 40u64);
+            let mut group = GroupNoise::new(&spec, seed, first, lanes);
+            let mut alone: Vec<RunNoise> = (0..lanes as u64)
+                .map(|l| RunNoise::new(&spec, seed, first + l))
+                .collect();
+            for _ in 0..700 {
+                let mut w = vec![[0.25; LANES]; p];
+                group.add_next(&mut w);
+                for l in 0..LANES {
+                    let mut row = vec![0.25; p];
+                    if l < lanes {
+                        alone[l].add_next(&mut row);
+                    }
+                    for c in 0..p {
+                        assert_eq!(w[c][l].to_bits(), row[c].to_bits(), "lane {l} channel {c}");
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn same_seed_and_stream_same_values() {

@@ -134,11 +134,15 @@ impl Sink for SummarySink<'_> {
             .zip(self.peak.iter_mut())
         {
             let (ys, ds) = (&y[st], &dw[st]);
+            let (mut s2, mut p2) = (*sq, *pk);
             for l in 0..LANES {
                 let z = (ys[l] + ds[l]) * wt[l];
-                sq[l] += z * z;
-                pk[l] = pk[l].max(z.abs());
+                s2[l] += z * z;
+                // a peak is never NaN, so this is `max` (a NaN z leaves it), in one vector op
+                let a = z.abs();
+                p2[l] = if a > p2[l] { a } else { p2[l] };
             }
+            (*sq, *pk) = (s2, p2);
         }
     }
 

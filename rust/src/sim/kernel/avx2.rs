@@ -23,13 +23,16 @@ impl Backend for Avx2 {
             let mut lo = [_mm256_setzero_pd(); RB];
             let mut hi = [_mm256_setzero_pd(); RB];
             let (dx, dw) = data.split_at(x.len() * RB);
-            for (col, xj) in dx.chunks_exact(RB).zip(x).chain(dw.chunks_exact(RB).zip(w)) {
-                let xl = _mm256_loadu_pd(xj.as_ptr());
-                let xh = _mm256_loadu_pd(xj.as_ptr().add(4));
-                for r in 0..RB {
-                    let a = _mm256_set1_pd(*col.get_unchecked(r));
-                    lo[r] = _mm256_fmadd_pd(a, xl, lo[r]);
-                    hi[r] = _mm256_fmadd_pd(a, xh, hi[r]);
+            // two plain loops (x, then w): a chained iterator tests its state every column
+            for (d, v) in [(dx, x), (dw, w)] {
+                for (col, xj) in d.chunks_exact(RB).zip(v) {
+                    let xl = _mm256_loadu_pd(xj.as_ptr());
+                    let xh = _mm256_loadu_pd(xj.as_ptr().add(4));
+                    for r in 0..RB {
+                        let a = _mm256_set1_pd(*col.get_unchecked(r));
+                        lo[r] = _mm256_fmadd_pd(a, xl, lo[r]);
+                        hi[r] = _mm256_fmadd_pd(a, xh, hi[r]);
+                    }
                 }
             }
             for r in 0..RB {

@@ -22,10 +22,17 @@ impl Backend for Avx512 {
         unsafe {
             let mut acc = [_mm512_setzero_pd(); RB];
             let (dx, dw) = data.split_at(x.len() * RB);
-            for (col, xj) in dx.chunks_exact(RB).zip(x).chain(dw.chunks_exact(RB).zip(w)) {
+            // two plain loops (x, then w): a chained iterator tests its state every column
+            for (col, xj) in dx.chunks_exact(RB).zip(x) {
                 let xv = _mm512_loadu_pd(xj.as_ptr());
                 for r in 0..RB {
                     acc[r] = _mm512_fmadd_pd(_mm512_set1_pd(*col.get_unchecked(r)), xv, acc[r]);
+                }
+            }
+            for (col, wj) in dw.chunks_exact(RB).zip(w) {
+                let wv = _mm512_loadu_pd(wj.as_ptr());
+                for r in 0..RB {
+                    acc[r] = _mm512_fmadd_pd(_mm512_set1_pd(*col.get_unchecked(r)), wv, acc[r]);
                 }
             }
             for r in 0..RB {

@@ -72,21 +72,37 @@ pub struct Panel {
     pub data: Vec<f64>,
 }
 
-/// Split a row-major `rows x cols` matrix into panels of 8, 4 and 1 rows.
-pub fn panels(m: &[f64], rows: usize, cols: usize) -> Vec<Panel> {
-    let mut out = Vec::new();
+/// The most rows a panel may have.
+pub const MAX_PANEL: usize = 16;
+
+/// Rows per panel for `isa`: as many accumulators as its registers hold (an
+/// AVX-512 row is one of 32 registers, an AVX2 row two of 16).
+pub fn panel_rows(isa: Isa) -> usize {
+    match isa {
+        Isa::Avx512(_) => MAX_PANEL,
+        _ => 8,
+    }
+}
+
+/// Split a row-major `rows x cols` matrix into panels of at most `max_rb`
+/// (<= [`MAX_PANEL`]) rows, as even as possible: a short last panel would
+/// leave the multiply-add units waiting on too few accumulation chains.
+/// The split changes no result: each row is accumulated in column order.
+pub fn panels(m: &[f64], rows: usize, cols: usize, max_rb: usize) -> Vec<Panel> {
+    let max_rb = max_rb.clamp(1, MAX_PANEL);
+    let count = rows.div_ceil(max_rb);
+    let mut out = Vec::with_capacity(count);
     let mut i0 = 0;
-    for rb in [8usize, 4, 1] {
-        while i0 + rb <= rows {
-            let mut data = Vec::with_capacity(rb * cols);
-            for j in 0..cols {
-                for r in 0..rb {
-                    data.push(m[(i0 + r) * cols + j]);
-                }
+    for pi in 0..count {
+        let rb = rows / count + usize::from(pi < rows % count);
+        let mut data = Vec::with_capacity(rb * cols);
+        for j in 0..cols {
+            for r in 0..rb {
+                data.push(m[(i0 + r) * cols + j]);
             }
-            out.push(Panel { i0, rb, data });
-            i0 += rb;
         }
+        out.push(Panel { i0, rb, data });
+        i0 += rb;
     }
     out
 }
@@ -101,15 +117,29 @@ pub trait Backend: Copy {
 /// `out = M [x; w]` for a matrix stored as panels.
 #[inline(always)]
 pub fn panel_matvec<B: Backend>(b: B, ps: &[Panel], x: &[Lane], w: &[Lane], out: &mut [Lane]) {
+    macro_rules! block {
+        ($pn:expr, $o:expr, $($rb:literal)*) => {
+            match $pn.rb {
+                $($rb => b.panel_block::<$rb>(&$pn.data, x, w, $o),)*
+                _ => unreachable!("panels have 1 to MAX_PANEL rows"),
+            }
+        };
+    }
     for pn in ps {
         debug_assert_eq!(pn.data.len(), pn.rb * (x.len() + w.len()));
         let o = &mut out[pn.i0..pn.i0 + pn.rb];
-        match pn.rb {
-            8 => b.panel_block::<8>(&pn.data, x, w, o),
-            4 => b.panel_block::<4>(&pn.data, x, w, o),
-            _ => b.panel_block::<1>(&pn.data, x, w, o),
-        }
+        block!(pn, o, 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     }
+}
+
+/// What drives one input channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    pub channel: usize,
+    /// (amplitude, first step, only in this run), in the order given
+    pub steps: Vec<(f64, usize, Option<usize>)>,
+    /// Position of the channel among the noise's active channels.
+    pub noise: Option<usize>,
 }
 
 /// Everything a chunk needs, immutable and shared by all threads.
@@ -118,16 +148,17 @@ pub struct Ctx<'a> {
     pub p: usize,
     /// observed output channels
     pub k: usize,
-    /// [Phi | Gamma] in row panels
-    pub step_panels: Vec<Panel>,
-    /// C and D of the observed channels, in row panels (no D panels if D is zero there)
-    pub out_panels: Vec<Panel>,
+    /// The input channels the batch drives (steps, an array or noise), in
+    /// order: the products skip the others (always zero).
+    pub drive: Vec<Drive>,
+    /// `[Phi Gamma; C 0]` in row panels, on `[x; w]` (w: the driven inputs):
+    /// the next state and the observed outputs `C x` in one pass.
+    pub fused_panels: Vec<Panel>,
+    /// D of the observed channels on the driven inputs, in row panels (none if zero there)
     pub out_d_panels: Vec<Panel>,
     /// left eigenvectors of the unstable modes (real and imaginary parts), in row panels
     pub mode_panels: Vec<Panel>,
     pub mode_rows: usize,
-    /// (channel, amplitude, first step, only in this run)
-    pub steps: Vec<(usize, f64, usize, Option<usize>)>,
     pub batch: &'a Batch<'a>,
     pub guard: &'a Guard,
     /// steps between checks of the cancel flag and of the sink
@@ -138,7 +169,8 @@ impl Ctx<'_> {
     /// Multiply-adds per run and step (matrix products, noise, sinks).
     pub fn work_per_run_step(&self) -> usize {
         let (n, p, k) = (self.n, self.p, self.k);
-        n * (n + p) + k * (n + p) + self.mode_rows * n + 2 * p + 2 * k + 1
+        let pa = self.drive.len();
+        (n + k) * (n + pa) + k * pa + self.mode_rows * n + 2 * p + 2 * k + 1
     }
 
     /// Steps between checks so that a check comes every [`CHECK_WORK`] multiply-adds.
@@ -197,40 +229,69 @@ mod tests {
     use super::*;
 
     #[test]
+    fn panels_are_even_and_cover_every_row() {
+        for rows in 0..60 {
+            for max_rb in 1..=MAX_PANEL {
+                let m: Vec<f64> = (0..rows * 3).map(|i| i as f64).collect();
+                let ps = panels(&m, rows, 3, max_rb);
+                let mut next = 0;
+                for pn in &ps {
+                    assert_eq!(pn.i0, next);
+                    assert!(pn.rb >= 1 && pn.rb <= max_rb);
+                    next += pn.rb;
+                }
+                assert_eq!(next, rows);
+                if let (Some(lo), Some(hi)) =
+                    (ps.iter().map(|p| p.rb).min(), ps.iter().map(|p| p.rb).max())
+                {
+                    assert!(hi - lo <= 1, "rows {rows} max {max_rb}: uneven panels");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn every_supported_kernel_computes_the_same_products() {
-        // a 13 x 6 matrix (panels of 8, 4 and 1 rows) times [x; w] with 4 + 2 columns
-        let (rows, nx, nw) = (13usize, 4usize, 2usize);
-        let m: Vec<f64> = (0..rows * (nx + nw))
-            .map(|i| ((i * 37) % 11) as f64 - 5.0)
-            .collect();
-        let ps = panels(&m, rows, nx + nw);
+        // matrices of 1 to 29 rows times [x; w] with 4 + 2 columns, in panels of every
+        // size from 1 to MAX_PANEL rows
+        let (nx, nw) = (4usize, 2usize);
         let x: Vec<Lane> = (0..nx)
             .map(|j| std::array::from_fn(|l| (j * 8 + l) as f64 * 0.25))
             .collect();
         let w: Vec<Lane> = (0..nw)
             .map(|j| std::array::from_fn(|l| 1.0 - (j + l) as f64))
             .collect();
-        let mut want = vec![[0.0; LANES]; rows];
-        for i in 0..rows {
-            for l in 0..LANES {
-                let xs = (0..nx).map(|j| m[i * (nx + nw) + j] * x[j][l]);
-                let ws = (0..nw).map(|j| m[i * (nx + nw) + nx + j] * w[j][l]);
-                want[i][l] = xs.chain(ws).sum();
-            }
-        }
         let mut ran = Vec::new();
-        for isa in Isa::supported() {
-            let mut got = vec![[0.0; LANES]; rows];
-            match isa {
-                #[cfg(target_arch = "x86_64")]
-                Isa::Avx512(t) => panel_matvec(avx512::Avx512(t), &ps, &x, &w, &mut got),
-                #[cfg(target_arch = "x86_64")]
-                Isa::Avx2Fma(t) => panel_matvec(avx2::Avx2(t), &ps, &x, &w, &mut got),
-                _ => panel_matvec(Portable, &ps, &x, &w, &mut got),
+        for rows in [1usize, 13, 16, 29] {
+            let m: Vec<f64> = (0..rows * (nx + nw))
+                .map(|i| ((i * 37) % 11) as f64 - 5.0)
+                .collect();
+            let mut want = vec![[0.0; LANES]; rows];
+            for i in 0..rows {
+                for l in 0..LANES {
+                    let xs = (0..nx).map(|j| m[i * (nx + nw) + j] * x[j][l]);
+                    let ws = (0..nw).map(|j| m[i * (nx + nw) + nx + j] * w[j][l]);
+                    want[i][l] = xs.chain(ws).sum();
+                }
             }
-            // small integers times quarters: exact in any order, fused or not
-            assert_eq!(got, want, "{}", isa.name());
-            ran.push(isa.name());
+            for max_rb in 1..=MAX_PANEL {
+                let ps = panels(&m, rows, nx + nw, max_rb);
+                for isa in Isa::supported() {
+                    let mut got = vec![[0.0; LANES]; rows];
+                    match isa {
+                        #[cfg(target_arch = "x86_64")]
+                        Isa::Avx512(t) => panel_matvec(avx512::Avx512(t), &ps, &x, &w, &mut got),
+                        #[cfg(target_arch = "x86_64")]
+                        Isa::Avx2Fma(t) => panel_matvec(avx2::Avx2(t), &ps, &x, &w, &mut got),
+                        _ => panel_matvec(Portable, &ps, &x, &w, &mut got),
+                    }
+                    // small integers times quarters: exact in any order, fused or not
+                    assert_eq!(got, want, "{} rows {rows} panels of {max_rb}", isa.name());
+                    if !ran.contains(&isa.name()) {
+                        ran.push(isa.name());
+                    }
+                }
+            }
         }
         for name in ["avx2+fma", "avx512"] {
             if !ran.contains(&name) {

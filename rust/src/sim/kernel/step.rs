@@ -8,7 +8,7 @@
 use super::{panel_matvec, Backend, Chunk, Control, Ctx, Lane, RunStatus, LANES};
 use crate::error::{CoreError, CoreResult};
 use crate::sim::guard::GROWTH_FACTOR;
-use crate::sim::noise::RunNoise;
+use crate::sim::noise::GroupNoise;
 use crate::sim::sink::Sink;
 use crate::sim::spec::InputArray;
 use std::sync::atomic::Ordering;
@@ -63,60 +63,62 @@ fn initial_states(ctx: &Ctx, run0: usize, lanes: usize, x: &mut [Lane]) {
     }
 }
 
-/// The held inputs of step `k`: steps, arrays and noise.
+/// The held inputs of step `k` on the driven channels: steps, arrays and
+/// noise, added in that order, each channel written once.
 #[inline(always)]
 fn inputs_at(
     ctx: &Ctx,
     k: usize,
     run0: usize,
     lanes: usize,
-    noise: &mut [RunNoise],
+    noise: Option<&mut GroupNoise>,
     w: &mut [Lane],
 ) {
-    let p = ctx.p;
     let batch = ctx.batch;
-    for c in w.iter_mut() {
-        *c = [0.0; LANES];
-    }
-    for &(c, amp, k0, run) in &ctx.steps {
-        if k < k0 {
-            continue;
-        }
-        match run {
-            None => {
-                for l in 0..LANES {
-                    w[c][l] += amp;
-                }
-            }
-            Some(r) if r >= run0 && r < run0 + lanes => w[c][r - run0] += amp,
-            Some(_) => {}
-        }
-    }
-    let t = batch.n_points();
-    match batch.inputs.array {
-        None => {}
-        Some(InputArray::Shared(sh)) => {
-            for c in 0..p {
-                let v = sh[c * t + k];
-                for l in 0..LANES {
-                    w[c][l] += v;
-                }
-            }
-        }
-        Some(InputArray::PerRun(pr)) => {
-            let runs = batch.spec.runs;
-            for c in 0..p {
-                for l in 0..lanes {
-                    w[c][l] += pr[(c * runs + run0 + l) * t + k];
-                }
-            }
-        }
-    }
-    for (l, nz) in noise.iter_mut().enumerate() {
+    let noise = noise.map(|nz| {
         nz.advance();
-        for (h, (c, _)) in nz.held().iter().zip(nz.active()) {
-            w[*c][l] += *h;
+        &*nz
+    });
+    let t = batch.n_points();
+    for (wc, d) in w.iter_mut().zip(&ctx.drive) {
+        let c = d.channel;
+        let mut v: Lane = [0.0; LANES];
+        for &(amp, k0, run) in &d.steps {
+            if k < k0 {
+                continue;
+            }
+            match run {
+                None => {
+                    for vl in v.iter_mut() {
+                        *vl += amp;
+                    }
+                }
+                Some(r) if r >= run0 && r < run0 + lanes => v[r - run0] += amp,
+                Some(_) => {}
+            }
         }
+        match batch.inputs.array {
+            None => {}
+            Some(InputArray::Shared(sh)) => {
+                let a = sh[c * t + k];
+                for vl in v.iter_mut() {
+                    *vl += a;
+                }
+            }
+            Some(InputArray::PerRun(pr)) => {
+                let runs = batch.spec.runs;
+                for l in 0..lanes {
+                    v[l] += pr[(c * runs + run0 + l) * t + k];
+                }
+            }
+        }
+        if let (Some(a), Some(nz)) = (d.noise, noise) {
+            let h = nz.held(a);
+            for l in 0..LANES {
+                v[l] += h[l];
+            }
+        }
+        *wc = v;
     }
 }
 
@@ -177,14 +179,14 @@ pub fn chunk_impl<B: Backend, S: Sink>(
     ctl: &Control,
     ch: &mut Chunk,
 ) -> CoreResult<()> {
-    let (n, p, kch) = (ctx.n, ctx.p, ctx.k);
+    let (n, kch) = (ctx.n, ctx.k);
     let spec = &ctx.batch.spec;
     let (run0, lanes) = (ch.run0, ch.lanes);
     let n_steps = spec.n_steps;
-    let mut x: Vec<Lane> = vec![[0.0; LANES]; n];
-    let mut xn: Vec<Lane> = vec![[0.0; LANES]; n];
-    let mut w: Vec<Lane> = vec![[0.0; LANES]; p];
-    let mut y: Vec<Lane> = vec![[0.0; LANES]; kch];
+    // xa = [x_k; C x_(k-1)], xb = [x_(k+1); C x_k]: the fused product writes both
+    let mut xa: Vec<Lane> = vec![[0.0; LANES]; n + kch];
+    let mut xb: Vec<Lane> = vec![[0.0; LANES]; n + kch];
+    let mut w: Vec<Lane> = vec![[0.0; LANES]; ctx.drive.len()];
     let mut dw: Vec<Lane> = vec![[0.0; LANES]; kch];
     let mut eta: Vec<Lane> = vec![[0.0; LANES]; ctx.mode_rows];
     // wt[l] = 1 for a running lane, 0 for an unused or stopped one.
@@ -192,41 +194,42 @@ pub fn chunk_impl<B: Backend, S: Sink>(
     for a in wt.iter_mut().take(lanes) {
         *a = 1.0;
     }
-    initial_states(ctx, run0, lanes, &mut x);
+    initial_states(ctx, run0, lanes, &mut xa[..n]);
     if let Some(keep) = ch.last_x.as_deref_mut() {
-        keep.copy_from_slice(&x);
+        keep.copy_from_slice(&xa[..n]);
     }
-    let thr = thresholds(b, ctx, &x, lanes);
+    let thr = thresholds(b, ctx, &xa[..n], lanes);
     let mut any_done = false;
     // An initial state already beyond a fixed bound is flagged at t = 0.
     for l in 0..lanes {
-        let norm1: f64 = x.iter().map(|xi| xi[l].abs()).sum();
+        let norm1: f64 = xa[..n].iter().map(|xi| xi[l].abs()).sum();
         if !within(norm1, thr.norm1[l]) {
-            stop_lane(ch, &mut wt, l, 0.0, RunStatus::BoundExceeded, &x);
+            stop_lane(ch, &mut wt, l, 0.0, RunStatus::BoundExceeded, &xa[..n]);
             any_done = true;
-            for xi in x.iter_mut() {
+            for xi in xa[..n].iter_mut() {
                 xi[l] = 0.0;
             }
         }
     }
-    let mut noise: Vec<RunNoise> = match &ctx.batch.inputs.noise {
-        Some(ns) => (0..lanes)
-            .map(|l| RunNoise::new(ns, spec.seed, spec.first_run + (run0 + l) as u64))
-            .collect(),
-        None => Vec::new(),
-    };
+    let mut noise: Option<GroupNoise> = ctx
+        .batch
+        .inputs
+        .noise
+        .as_ref()
+        .map(|ns| GroupNoise::new(ns, spec.seed, spec.first_run + run0 as u64, lanes));
     let mut countdown = ctx.check_every;
     for k in 0..=n_steps {
-        inputs_at(ctx, k, run0, lanes, &mut noise, &mut w);
-        // Observed outputs z = C x + D w, kept as y = C x and dw = D w.
-        panel_matvec(b, &ctx.out_panels, &x, &[], &mut y);
-        panel_matvec(b, &ctx.out_d_panels, &[], &w, &mut dw);
-        sink.sample(k, &y, &dw, &wt);
+        inputs_at(ctx, k, run0, lanes, noise.as_mut(), &mut w);
+        let wv: &[Lane] = &w;
+        // One pass: x_(k+1) = [Phi | Gamma] [x_k; w_k] and y_k = C x_k; then
+        // dw_k = D w_k (the observed outputs are z_k = y_k + dw_k).
+        panel_matvec(b, &ctx.fused_panels, &xa[..n], wv, &mut xb);
+        panel_matvec(b, &ctx.out_d_panels, &[], wv, &mut dw);
+        sink.sample(k, &xb[n..], &dw, &wt);
         if k == n_steps {
             break;
         }
-        // One step: x+ = [Phi | Gamma] [x; w].
-        panel_matvec(b, &ctx.step_panels, &x, &w, &mut xn);
+        let (x, xn) = (&xa[..n], &mut xb[..n]);
         // The guard: the 1-norm of the state beyond its bound, or not finite (a NaN or
         // infinite entry makes the sum fail the test); the unstable modes beyond theirs.
         let mut norm1: Lane = [0.0; LANES];
@@ -235,20 +238,27 @@ pub fn chunk_impl<B: Backend, S: Sink>(
                 norm1[l] += xi[l].abs();
             }
         }
+        // one vector test for the whole group; the lanes are looked at only if it fails
+        let mut out_of_bound = false;
+        for l in 0..LANES {
+            out_of_bound |= (wt[l] != 0.0) & !within(norm1[l], thr.norm1[l]);
+        }
         let t_next = (k + 1) as f64 * spec.dt;
-        for l in 0..lanes {
-            if wt[l] != 0.0 && !within(norm1[l], thr.norm1[l]) {
-                let why = if norm1[l].is_finite() {
-                    RunStatus::BoundExceeded
-                } else {
-                    RunStatus::NonFinite
-                };
-                stop_lane(ch, &mut wt, l, t_next, why, &x);
-                any_done = true;
+        if out_of_bound {
+            for l in 0..lanes {
+                if wt[l] != 0.0 && !within(norm1[l], thr.norm1[l]) {
+                    let why = if norm1[l].is_finite() {
+                        RunStatus::BoundExceeded
+                    } else {
+                        RunStatus::NonFinite
+                    };
+                    stop_lane(ch, &mut wt, l, t_next, why, x);
+                    any_done = true;
+                }
             }
         }
         if !thr.modes.is_empty() {
-            any_done |= unstable_growth(b, ctx, &thr, &xn, &mut eta, ch, &mut wt, t_next, &x);
+            any_done |= unstable_growth(b, ctx, &thr, xn, &mut eta, ch, &mut wt, t_next, x);
         }
         if any_done {
             // stopped lanes restart from zero each step so they stay finite (select, not
@@ -261,7 +271,7 @@ pub fn chunk_impl<B: Backend, S: Sink>(
                 }
             }
         }
-        std::mem::swap(&mut x, &mut xn);
+        std::mem::swap(&mut xa, &mut xb);
         countdown -= 1;
         if countdown == 0 {
             countdown = ctx.check_every;
@@ -270,14 +280,15 @@ pub fn chunk_impl<B: Backend, S: Sink>(
             if ctl.cancel.load(Ordering::Relaxed) {
                 return Err(CoreError::Interrupted);
             }
-            any_done |= sink_health(sink, ch, &mut wt, k + 1, spec.dt, &x);
+            any_done |= sink_health(sink, ch, &mut wt, k + 1, spec.dt, &xa[..n]);
         }
     }
     ctl.progress.fetch_add(
         ((ctx.check_every - countdown) * lanes) as u64,
         Ordering::Relaxed,
     );
-    sink_health(sink, ch, &mut wt, n_steps, spec.dt, &x);
+    let x = &xa[..n];
+    sink_health(sink, ch, &mut wt, n_steps, spec.dt, x);
     if ch.last_x.is_some() {
         for l in 0..lanes {
             if ch.status[l] == RunStatus::Ok {

@@ -121,7 +121,21 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> CoreResult<Vec<Complex64>> {
     }
     let mut b = a.clone();
     balance(&mut b);
-    let ev = b.complex_eigenvalues();
+    // A bounded QR iteration (`complex_eigenvalues` iterates without end on a matrix
+    // it cannot split, such as the one of the test below): 30 iterations per eigenvalue,
+    // LAPACK's limit in dhseqr; past it, an error instead of a hang.
+    let n = b.nrows();
+    let sweeps = 30 * n.max(1);
+    let schur = nalgebra::linalg::Schur::try_new(b, f64::EPSILON, sweeps);
+    let Some(schur) = schur else {
+        return Err(CoreError::NoConvergence {
+            msg: format!(
+                "the eigenvalue iteration of a {n} x {n} matrix did not converge in {} iterations",
+                30 * n.max(1)
+            ),
+        });
+    };
+    let ev = schur.complex_eigenvalues();
     let mut out: Vec<Complex64> = ev.iter().map(|z| Complex64::new(z.re, z.im)).collect();
     if out.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
         return Err(CoreError::NoConvergence {
@@ -339,5 +353,30 @@ mod tests {
         assert!(inverse("A0", &a).is_err());
         let b = DMatrix::from_row_slice(2, 2, &[2.0, 0.0, 0.0, 3.0]);
         assert!(inverse("A0", &b).is_ok());
+    }
+}
+
+#[cfg(test)]
+mod bounded_tests {
+    use super::*;
+
+    #[test]
+    fn an_eigenvalue_iteration_that_cannot_split_ends_with_an_error() {
+        // a 70 x 70 matrix of period-23 entries on which the unbounded QR iteration
+        // of `complex_eigenvalues` never ends: bounded, it returns an error
+        let n = 70usize;
+        let a = DMatrix::from_fn(n, n, |i, j| {
+            let v = (((i * n + j) * 7919 + 1) % 23) as f64 / 23.0 - 0.5;
+            0.2 * v - if i == j { 8.0 } else { 0.0 }
+        });
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || tx.send(eigenvalues(&a)).ok());
+        let got = rx
+            .recv_timeout(std::time::Duration::from_secs(60))
+            .expect("the eigenvalue iteration did not end within 60 s");
+        assert!(
+            matches!(got, Err(CoreError::NoConvergence { .. })),
+            "{got:?}"
+        );
     }
 }

@@ -14,7 +14,8 @@
 use super::guard::Analysis;
 use super::isa::Isa;
 use super::kernel::{
-    panel_rows, panels, run_chunk, Chunk, Control, Ctx, Drive, Lane, RunStatus, LANES,
+    groups_per_pass, panel_rows, panels, run_chunk, Chunk, Control, Ctx, Drive, Lane, RunStatus,
+    LANES,
 };
 use super::sink::{SummarySink, TrajSink};
 use super::spec::{Batch, Output};
@@ -109,7 +110,8 @@ fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize], isa: Isa)
         dsel.extend(cols.iter().map(|&c| sys.d[o * p + c]));
     }
     let mode_rows = an.guard.rows.len() / n.max(1);
-    let rb = panel_rows(isa);
+    let groups = groups_per_pass(isa, fused.len() * 8);
+    let rb = panel_rows(isa, groups);
     let mut c = Ctx {
         n,
         p,
@@ -126,6 +128,7 @@ fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize], isa: Isa)
         batch,
         guard: &an.guard,
         check_every: 1,
+        groups,
     };
     c.set_check_every();
     c
@@ -199,36 +202,61 @@ pub fn run_summary(
         n_trace,
         energy_trace: buffer(r * ntw, 0.0, "the energy trace")?,
     };
+    let g = ctx.groups;
     let res: CoreResult<()> = in_pool(pool, || {
         out.energy
-            .par_chunks_mut(LANES)
-            .zip(out.energy_trace.par_chunks_mut(LANES * ntw))
-            .zip(out.rms.par_chunks_mut(LANES * nsw))
-            .zip(out.peak.par_chunks_mut(LANES * nsw))
-            .zip(out.final_state.par_chunks_mut(LANES * nw))
-            .zip(out.diverged_at.par_chunks_mut(LANES))
-            .zip(out.status.par_chunks_mut(LANES))
+            .par_chunks_mut(g * LANES)
+            .zip(out.energy_trace.par_chunks_mut(g * LANES * ntw))
+            .zip(out.rms.par_chunks_mut(g * LANES * nsw))
+            .zip(out.peak.par_chunks_mut(g * LANES * nsw))
+            .zip(out.final_state.par_chunks_mut(g * LANES * nw))
+            .zip(out.diverged_at.par_chunks_mut(g * LANES))
+            .zip(out.status.par_chunks_mut(g * LANES))
             .enumerate()
             .try_for_each(|(ci, ((((((e, tr), rms), pk), fin), div), st))| {
-                let lanes = e.len();
-                let mut sink = SummarySink::new(
-                    batch.spec.dt,
-                    batch.spec.n_steps,
-                    &energy_idx,
-                    &stat_idx,
-                    *rule,
-                    *trace_every,
-                    n_trace,
-                    [tr, e, rms, pk],
-                );
-                let mut last: Vec<Lane> = vec![[0.0; LANES]; n];
-                let mut ch = Chunk::new(ci * LANES, lanes, Some(&mut last));
-                run_chunk(isa, &ctx, &mut sink, ctl, &mut ch)?;
-                div.copy_from_slice(&ch.at[..lanes]);
-                status_codes(&ch.status, st);
-                for l in 0..lanes {
-                    for (i, xi) in last.iter().enumerate() {
-                        fin[l * n + i] = xi[l];
+                // the one or two groups of this pass, each with its sink and its slices
+                let mut sinks = Vec::with_capacity(g);
+                let mut lanes = Vec::with_capacity(g);
+                for ((((e, tr), rms), pk), gi) in e
+                    .chunks_mut(LANES)
+                    .zip(tr.chunks_mut(LANES * ntw))
+                    .zip(rms.chunks_mut(LANES * nsw))
+                    .zip(pk.chunks_mut(LANES * nsw))
+                    .zip(0..)
+                {
+                    lanes.push((ci * g + gi) * LANES..(ci * g + gi) * LANES + e.len());
+                    sinks.push(SummarySink::new(
+                        batch.spec.dt,
+                        batch.spec.n_steps,
+                        &energy_idx,
+                        &stat_idx,
+                        *rule,
+                        *trace_every,
+                        n_trace,
+                        [tr, e, rms, pk],
+                    ));
+                }
+                let mut last: Vec<Vec<Lane>> = vec![vec![[0.0; LANES]; n]; lanes.len()];
+                let mut chs: Vec<Chunk> = lanes
+                    .iter()
+                    .zip(last.iter_mut())
+                    .map(|(rr, keep)| Chunk::new(rr.start, rr.len(), Some(keep)))
+                    .collect();
+                run_chunk(isa, &ctx, &mut sinks, ctl, &mut chs)?;
+                let parts = div
+                    .chunks_mut(LANES)
+                    .zip(st.chunks_mut(LANES))
+                    .zip(fin.chunks_mut(LANES * nw));
+                for (((dv, sv), fv), ch) in parts.zip(chs.iter()) {
+                    let lanes = ch.lanes;
+                    dv.copy_from_slice(&ch.at[..lanes]);
+                    status_codes(&ch.status, sv);
+                    if let Some(keep) = ch.last_x.as_deref() {
+                        for l in 0..lanes {
+                            for (i, xi) in keep.iter().enumerate() {
+                                fv[l * n + i] = xi[l];
+                            }
+                        }
                     }
                 }
                 Ok(())
@@ -268,24 +296,31 @@ pub fn run_trajectories(
     let mut data = buffer(size, 0.0, "the trajectories")?;
     let mut div = buffer(runs, f64::INFINITY, "the stop times")?;
     let mut status = buffer(runs, 0u8, "the run status")?;
+    let g = ctx.groups;
     let res: CoreResult<()> = in_pool(pool, || {
-        data.par_chunks_mut(LANES * block)
-            .zip(div.par_chunks_mut(LANES))
-            .zip(status.par_chunks_mut(LANES))
+        data.par_chunks_mut(g * LANES * block)
+            .zip(div.par_chunks_mut(g * LANES))
+            .zip(status.par_chunks_mut(g * LANES))
             .enumerate()
             .try_for_each(|(ci, ((out, dv), st))| {
-                let lanes = dv.len();
-                let mut sink = TrajSink {
-                    decimate,
-                    n_times,
-                    k,
-                    out,
-                    bad: [None; LANES],
-                };
-                let mut ch = Chunk::new(ci * LANES, lanes, None);
-                run_chunk(isa, &ctx, &mut sink, ctl, &mut ch)?;
-                dv.copy_from_slice(&ch.at[..lanes]);
-                status_codes(&ch.status, st);
+                let mut sinks = Vec::with_capacity(g);
+                let mut chs = Vec::with_capacity(g);
+                for ((out, dv), gi) in out.chunks_mut(LANES * block).zip(dv.chunks(LANES)).zip(0..)
+                {
+                    sinks.push(TrajSink {
+                        decimate,
+                        n_times,
+                        k,
+                        out,
+                        bad: [None; LANES],
+                    });
+                    chs.push(Chunk::new((ci * g + gi) * LANES, dv.len(), None));
+                }
+                run_chunk(isa, &ctx, &mut sinks, ctl, &mut chs)?;
+                for ((dv, sv), ch) in dv.chunks_mut(LANES).zip(st.chunks_mut(LANES)).zip(&chs) {
+                    dv.copy_from_slice(&ch.at[..ch.lanes]);
+                    status_codes(&ch.status, sv);
+                }
                 Ok(())
             })
     });

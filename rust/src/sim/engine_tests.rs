@@ -479,3 +479,104 @@ fn a_step_can_drive_one_run_only() {
     assert_eq!(&one.data[t..2 * t], &all.data[t..2 * t]);
     assert!(one.data[2 * t..].iter().all(|v| *v == 0.0));
 }
+
+/// A stable 70-state system with three inputs and four outputs (a step matrix of
+/// 74 x 72 values, above the size at which AVX-512 pairs groups).
+fn large_system() -> System {
+    let (n, p, q) = (70usize, 3usize, 4usize);
+    // pseudo-random entries in [-0.5, 0.5) (a SplitMix64 hash of the index)
+    let v = |i: usize, m: usize| {
+        let mut z = (i as u64 * 4 + m as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / 2f64.powi(64) - 0.5
+    };
+    let mut a = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            a[i * n + j] = 0.2 * v(i * n + j, 1);
+        }
+        a[i * n + i] -= 8.0; // Gershgorin: every eigenvalue has Re < -8 + 70 * 0.1 < 0
+    }
+    System {
+        n,
+        p,
+        q,
+        a,
+        b: (0..n * p).map(|i| v(i, 2)).collect(),
+        c: (0..q * n).map(|i| v(i, 3)).collect(),
+        d: (0..q * p).map(|i| v(i, 4)).collect(),
+    }
+}
+
+#[test]
+fn paired_groups_give_the_bits_of_single_groups() {
+    use super::kernel::{groups_per_pass, PAIR_ABOVE_BYTES};
+    let sys = large_system();
+    assert!((sys.n + 4) * (sys.n + 3) * 8 > PAIR_ABOVE_BYTES);
+    let inputs = Inputs {
+        noise: Some(NoiseSpec {
+            std: vec![1.0, 0.0, 0.5],
+            hold: 3,
+        }),
+        steps: vec![StepInput {
+            channel: 1,
+            amplitude: 0.25,
+            first_step: 10,
+            run: None,
+        }],
+        ..Default::default()
+    };
+    let batch = |runs: usize, first: u64| Batch {
+        sys: &sys,
+        inputs: inputs.clone(),
+        x0: InitialState::Zero,
+        spec: BatchSpec {
+            first_run: first,
+            ..spec(runs, 200)
+        },
+        output: summary(&[0, 3], &[0, 1, 2, 3], EnergyRule::Trapezoid, 50),
+    };
+    let run = Run::new();
+    let paired: Vec<Isa> = Isa::supported()
+        .into_iter()
+        .filter(|i| groups_per_pass(*i, usize::MAX) == 2)
+        .collect();
+    let single: Vec<Isa> = Isa::supported()
+        .into_iter()
+        .filter(|i| groups_per_pass(*i, usize::MAX) == 1 && !matches!(i, Isa::Portable))
+        .collect();
+    let (Some(&pi), Some(&si)) = (paired.first(), single.first()) else {
+        println!("skipped: this CPU has no instruction set that pairs groups, or none that does not fuse");
+        return;
+    };
+    // 27 runs: three passes of two groups and a last pass of one (three lanes)
+    let a = run.summary_on(&batch(27, 0), pi, None).unwrap();
+    let b = run.summary_on(&batch(27, 0), si, None).unwrap();
+    assert_eq!(a, b);
+    // a split that starts mid-pair and one thread give the same runs
+    let tail = run.summary_on(&batch(19, 8), pi, None).unwrap();
+    assert_eq!(&a.energy[8..], &tail.energy[..]);
+    assert_eq!(&a.rms[8 * 4..], &tail.rms[..]);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    assert_eq!(run.summary_on(&batch(27, 0), pi, Some(&pool)).unwrap(), a);
+    let ta = run.traj_on(&batch_traj(&sys, &inputs), pi).unwrap();
+    let tb = run.traj_on(&batch_traj(&sys, &inputs), si).unwrap();
+    assert_eq!(ta, tb);
+}
+
+fn batch_traj<'a>(sys: &'a System, inputs: &Inputs<'a>) -> Batch<'a> {
+    Batch {
+        sys,
+        inputs: inputs.clone(),
+        x0: InitialState::Zero,
+        spec: spec(17, 100),
+        output: Output::Trajectory {
+            channels: vec![0, 2],
+            decimate: 3,
+        },
+    }
+}

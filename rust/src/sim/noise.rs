@@ -150,7 +150,7 @@ impl GroupNoise {
     fn refill(&mut self) {
         let mut one = [0.0; BATCH];
         for (l, st) in self.streams.iter_mut().enumerate() {
-            st.fill(&mut one);
+            st.next_batch(&mut one);
             for (b, v) in self.buf.iter_mut().zip(one.iter()) {
                 b[l] = *v;
             }

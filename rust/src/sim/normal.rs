@@ -215,6 +215,17 @@ impl NormalStream {
         v
     }
 
+    /// The next [`BATCH`] values (transformed straight into `out` when the
+    /// stream is at a batch boundary, as it is when only batches are taken).
+    pub fn next_batch(&mut self, out: &mut [f64; BATCH]) {
+        if self.pos == BATCH {
+            self.rng.fill_u64(&mut self.words);
+            transform_with(self.isa, &self.words, out);
+        } else {
+            self.fill(out);
+        }
+    }
+
     /// The next `out.len()` values.
     pub fn fill(&mut self, out: &mut [f64]) {
         let mut done = 0;

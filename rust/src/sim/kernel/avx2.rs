@@ -49,22 +49,22 @@ impl Backend for Avx2 {
 unsafe fn chunk_tf<S: Sink>(
     b: Avx2,
     ctx: &Ctx,
-    sink: &mut S,
+    sinks: &mut [S],
     ctl: &Control,
-    ch: &mut Chunk,
+    chs: &mut [Chunk],
 ) -> CoreResult<()> {
-    chunk_impl(b, ctx, sink, ctl, ch)
+    chunk_impl(b, ctx, sinks, ctl, chs)
 }
 
 /// The step loop compiled for AVX2 + FMA.
 pub fn chunk<S: Sink>(
     t: Avx2Token,
     ctx: &Ctx,
-    sink: &mut S,
+    sinks: &mut [S],
     ctl: &Control,
-    ch: &mut Chunk,
+    chs: &mut [Chunk],
 ) -> CoreResult<()> {
     // SAFETY: `t` exists, so `Avx2Token::new` (or `Avx512Token::new`) found AVX2 and FMA on
     // this CPU: the features `chunk_tf` is compiled with.
-    unsafe { chunk_tf(Avx2(t), ctx, sink, ctl, ch) }
+    unsafe { chunk_tf(Avx2(t), ctx, sinks, ctl, chs) }
 }

@@ -40,6 +40,47 @@ impl Backend for Avx512 {
             }
         }
     }
+
+    #[inline(always)]
+    fn panel_block2<const RB: usize>(
+        self,
+        data: &[f64],
+        x: [&[Lane]; 2],
+        w: [&[Lane]; 2],
+        out: [&mut [Lane]; 2],
+    ) {
+        use core::arch::x86_64::*;
+        // SAFETY: as in `panel_block` (the token proves AVX-512F; each load and store
+        // moves the 8 f64 of one `Lane`; `col.get_unchecked(r)` with `r < RB` is within a
+        // chunk of `chunks_exact(RB)`).
+        unsafe {
+            let mut a0 = [_mm512_setzero_pd(); RB];
+            let mut a1 = [_mm512_setzero_pd(); RB];
+            let (dx, dw) = data.split_at(x[0].len() * RB);
+            // each coefficient is loaded once and multiplied into both groups
+            for ((col, p0), p1) in dx.chunks_exact(RB).zip(x[0]).zip(x[1]) {
+                let (v0, v1) = (_mm512_loadu_pd(p0.as_ptr()), _mm512_loadu_pd(p1.as_ptr()));
+                for r in 0..RB {
+                    let c = _mm512_set1_pd(*col.get_unchecked(r));
+                    a0[r] = _mm512_fmadd_pd(c, v0, a0[r]);
+                    a1[r] = _mm512_fmadd_pd(c, v1, a1[r]);
+                }
+            }
+            for ((col, p0), p1) in dw.chunks_exact(RB).zip(w[0]).zip(w[1]) {
+                let (v0, v1) = (_mm512_loadu_pd(p0.as_ptr()), _mm512_loadu_pd(p1.as_ptr()));
+                for r in 0..RB {
+                    let c = _mm512_set1_pd(*col.get_unchecked(r));
+                    a0[r] = _mm512_fmadd_pd(c, v0, a0[r]);
+                    a1[r] = _mm512_fmadd_pd(c, v1, a1[r]);
+                }
+            }
+            let [o0, o1] = out;
+            for r in 0..RB {
+                _mm512_storeu_pd(o0[r].as_mut_ptr(), a0[r]);
+                _mm512_storeu_pd(o1[r].as_mut_ptr(), a1[r]);
+            }
+        }
+    }
 }
 
 /// # Safety
@@ -48,22 +89,22 @@ impl Backend for Avx512 {
 unsafe fn chunk_tf<S: Sink>(
     b: Avx512,
     ctx: &Ctx,
-    sink: &mut S,
+    sinks: &mut [S],
     ctl: &Control,
-    ch: &mut Chunk,
+    chs: &mut [Chunk],
 ) -> CoreResult<()> {
-    chunk_impl(b, ctx, sink, ctl, ch)
+    chunk_impl(b, ctx, sinks, ctl, chs)
 }
 
 /// The step loop compiled for AVX-512.
 pub fn chunk<S: Sink>(
     t: Avx512Token,
     ctx: &Ctx,
-    sink: &mut S,
+    sinks: &mut [S],
     ctl: &Control,
-    ch: &mut Chunk,
+    chs: &mut [Chunk],
 ) -> CoreResult<()> {
     // SAFETY: `t` exists, so `Avx512Token::new` found AVX-512 F, DQ, VL, AVX2 and FMA on
     // this CPU: the features `chunk_tf` is compiled with.
-    unsafe { chunk_tf(Avx512(t), ctx, sink, ctl, ch) }
+    unsafe { chunk_tf(Avx512(t), ctx, sinks, ctl, chs) }
 }

@@ -75,11 +75,25 @@ pub struct Panel {
 /// The most rows a panel may have.
 pub const MAX_PANEL: usize = 16;
 
-/// Rows per panel for `isa`: as many accumulators as its registers hold (an
-/// AVX-512 row is one of 32 registers, an AVX2 row two of 16).
-pub fn panel_rows(isa: Isa) -> usize {
+/// A step matrix above this many bytes no longer stays in the first-level
+/// cache next to the state: on AVX-512 two groups then share each pass.
+pub const PAIR_ABOVE_BYTES: usize = 32 * 1024;
+
+/// Groups per pass over a step matrix of `bytes` on `isa` (1 or 2).
+pub fn groups_per_pass(isa: Isa, bytes: usize) -> usize {
     match isa {
-        Isa::Avx512(_) => MAX_PANEL,
+        Isa::Avx512(_) if bytes > PAIR_ABOVE_BYTES => 2,
+        _ => 1,
+    }
+}
+
+/// Rows per panel for `isa` with `groups` groups per pass: as many
+/// accumulators as its registers hold (an AVX-512 row of one group is one of
+/// 32 registers, an AVX2 row two of 16).
+pub fn panel_rows(isa: Isa, groups: usize) -> usize {
+    match (isa, groups) {
+        (Isa::Avx512(_), 1) => MAX_PANEL,
+        (Isa::Avx512(_), _) => 12,
         _ => 8,
     }
 }
@@ -112,6 +126,44 @@ pub fn panels(m: &[f64], rows: usize, cols: usize, max_rb: usize) -> Vec<Panel> 
 pub trait Backend: Copy {
     /// `out[r] = sum_j data[j * RB + r] * [x; w]_j` for `r < RB`.
     fn panel_block<const RB: usize>(self, data: &[f64], x: &[Lane], w: &[Lane], out: &mut [Lane]);
+
+    /// [`Backend::panel_block`] for two groups; the default makes two passes.
+    #[inline(always)]
+    fn panel_block2<const RB: usize>(
+        self,
+        data: &[f64],
+        x: [&[Lane]; 2],
+        w: [&[Lane]; 2],
+        out: [&mut [Lane]; 2],
+    ) {
+        let [o0, o1] = out;
+        self.panel_block::<RB>(data, x[0], w[0], o0);
+        self.panel_block::<RB>(data, x[1], w[1], o1);
+    }
+}
+
+/// `out_g = M [x_g; w_g]` for two groups at once, a matrix stored as panels.
+#[inline(always)]
+pub fn panel_matvec2<B: Backend>(
+    b: B,
+    ps: &[Panel],
+    x: [&[Lane]; 2],
+    w: [&[Lane]; 2],
+    out: [&mut [Lane]; 2],
+) {
+    macro_rules! block {
+        ($pn:expr, $o:expr, $($rb:literal)*) => {
+            match $pn.rb {
+                $($rb => b.panel_block2::<$rb>(&$pn.data, x, w, $o),)*
+                _ => unreachable!("panels have 1 to MAX_PANEL rows"),
+            }
+        };
+    }
+    let [o0, o1] = out;
+    for pn in ps {
+        let o = [&mut o0[pn.i0..pn.i0 + pn.rb], &mut o1[pn.i0..pn.i0 + pn.rb]];
+        block!(pn, o, 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+    }
 }
 
 /// `out = M [x; w]` for a matrix stored as panels.
@@ -163,6 +215,8 @@ pub struct Ctx<'a> {
     pub guard: &'a Guard,
     /// steps between checks of the cancel flag and of the sink
     pub check_every: usize,
+    /// Groups of runs that share one pass over `fused_panels` (1 or 2).
+    pub groups: usize,
 }
 
 impl Ctx<'_> {
@@ -175,7 +229,10 @@ impl Ctx<'_> {
 
     /// Steps between checks so that a check comes every [`CHECK_WORK`] multiply-adds.
     pub fn set_check_every(&mut self) {
-        let per_step = self.work_per_run_step().saturating_mul(LANES).max(1);
+        let per_step = self
+            .work_per_run_step()
+            .saturating_mul(LANES * self.groups)
+            .max(1);
         self.check_every = (CHECK_WORK / per_step).clamp(1, MAX_CHECK_EVERY);
     }
 }
@@ -205,22 +262,22 @@ impl<'c> Chunk<'c> {
     }
 }
 
-/// Simulate the runs of `ch` with the kernel of `isa`.
+/// Simulate the runs of one or two groups (`chs`, one sink each) with the kernel of `isa`.
 pub fn run_chunk<S: Sink>(
     isa: Isa,
     ctx: &Ctx,
-    sink: &mut S,
+    sinks: &mut [S],
     ctl: &Control,
-    ch: &mut Chunk,
+    chs: &mut [Chunk],
 ) -> CoreResult<()> {
     match isa {
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512(t) => avx512::chunk(t, ctx, sink, ctl, ch),
+        Isa::Avx512(t) => avx512::chunk(t, ctx, sinks, ctl, chs),
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2Fma(t) => avx2::chunk(t, ctx, sink, ctl, ch),
+        Isa::Avx2Fma(t) => avx2::chunk(t, ctx, sinks, ctl, chs),
         #[cfg(not(target_arch = "x86_64"))]
-        Isa::Avx512(_) | Isa::Avx2Fma(_) => chunk_impl(Portable, ctx, sink, ctl, ch),
-        Isa::Portable => chunk_impl(Portable, ctx, sink, ctl, ch),
+        Isa::Avx512(_) | Isa::Avx2Fma(_) => chunk_impl(Portable, ctx, sinks, ctl, chs),
+        Isa::Portable => chunk_impl(Portable, ctx, sinks, ctl, chs),
     }
 }
 

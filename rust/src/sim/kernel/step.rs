@@ -5,7 +5,7 @@
 
 #![allow(clippy::needless_range_loop)] // lane loops index several arrays in step
 
-use super::{panel_matvec, Backend, Chunk, Control, Ctx, Lane, RunStatus, LANES};
+use super::{panel_matvec, panel_matvec2, Backend, Chunk, Control, Ctx, Lane, RunStatus, LANES};
 use crate::error::{CoreError, CoreResult};
 use crate::sim::guard::GROWTH_FACTOR;
 use crate::sim::noise::GroupNoise;
@@ -80,7 +80,15 @@ fn inputs_at(
         &*nz
     });
     let t = batch.n_points();
+    let plain = batch.inputs.array.is_none();
     for (wc, d) in w.iter_mut().zip(&ctx.drive) {
+        if plain && d.steps.is_empty() {
+            // noise alone (the common case), kept in registers: 0 + h, as below
+            if let (Some(a), Some(nz)) = (d.noise, noise) {
+                *wc = nz.held(a).map(|h| 0.0 + h);
+            }
+            continue;
+        }
         let c = d.channel;
         let mut v: Lane = [0.0; LANES];
         for &(amp, k0, run) in &d.steps {
@@ -170,66 +178,86 @@ fn unstable_growth<B: Backend>(
     any
 }
 
-/// Simulate the runs of `ch` into `sink` with backend `b`.
-#[inline(always)]
-pub fn chunk_impl<B: Backend, S: Sink>(
-    b: B,
-    ctx: &Ctx,
-    sink: &mut S,
-    ctl: &Control,
-    ch: &mut Chunk,
-) -> CoreResult<()> {
-    let (n, kch) = (ctx.n, ctx.k);
-    let spec = &ctx.batch.spec;
-    let (run0, lanes) = (ch.run0, ch.lanes);
-    let n_steps = spec.n_steps;
-    // xa = [x_k; C x_(k-1)], xb = [x_(k+1); C x_k]: the fused product writes both
-    let mut xa: Vec<Lane> = vec![[0.0; LANES]; n + kch];
-    let mut xb: Vec<Lane> = vec![[0.0; LANES]; n + kch];
-    let mut w: Vec<Lane> = vec![[0.0; LANES]; ctx.drive.len()];
-    let mut dw: Vec<Lane> = vec![[0.0; LANES]; kch];
-    let mut eta: Vec<Lane> = vec![[0.0; LANES]; ctx.mode_rows];
-    // wt[l] = 1 for a running lane, 0 for an unused or stopped one.
-    let mut wt: Lane = [0.0; LANES];
-    for a in wt.iter_mut().take(lanes) {
-        *a = 1.0;
-    }
-    initial_states(ctx, run0, lanes, &mut xa[..n]);
-    if let Some(keep) = ch.last_x.as_deref_mut() {
-        keep.copy_from_slice(&xa[..n]);
-    }
-    let thr = thresholds(b, ctx, &xa[..n], lanes);
-    let mut any_done = false;
-    // An initial state already beyond a fixed bound is flagged at t = 0.
-    for l in 0..lanes {
-        let norm1: f64 = xa[..n].iter().map(|xi| xi[l].abs()).sum();
-        if !within(norm1, thr.norm1[l]) {
-            stop_lane(ch, &mut wt, l, 0.0, RunStatus::BoundExceeded, &xa[..n]);
-            any_done = true;
-            for xi in xa[..n].iter_mut() {
-                xi[l] = 0.0;
+/// The state of one group of runs in the step loop.
+struct Group {
+    run0: usize,
+    lanes: usize,
+    /// `[x_k; C x_(k-1)]`; the fused product writes `[x_(k+1); C x_k]` into `xb`
+    xa: Vec<Lane>,
+    xb: Vec<Lane>,
+    w: Vec<Lane>,
+    dw: Vec<Lane>,
+    eta: Vec<Lane>,
+    /// `wt[l]` = 1 for a running lane, 0 for an unused or stopped one.
+    wt: Lane,
+    thr: Thresholds,
+    any_done: bool,
+    noise: Option<GroupNoise>,
+}
+
+impl Group {
+    fn new<B: Backend>(b: B, ctx: &Ctx, ch: &mut Chunk) -> Self {
+        let (n, kch) = (ctx.n, ctx.k);
+        let spec = &ctx.batch.spec;
+        let (run0, lanes) = (ch.run0, ch.lanes);
+        let mut xa: Vec<Lane> = vec![[0.0; LANES]; n + kch];
+        let mut wt: Lane = [0.0; LANES];
+        for a in wt.iter_mut().take(lanes) {
+            *a = 1.0;
+        }
+        initial_states(ctx, run0, lanes, &mut xa[..n]);
+        if let Some(keep) = ch.last_x.as_deref_mut() {
+            keep.copy_from_slice(&xa[..n]);
+        }
+        let thr = thresholds(b, ctx, &xa[..n], lanes);
+        let mut any_done = false;
+        // An initial state already beyond a fixed bound is flagged at t = 0.
+        for l in 0..lanes {
+            let norm1: f64 = xa[..n].iter().map(|xi| xi[l].abs()).sum();
+            if !within(norm1, thr.norm1[l]) {
+                stop_lane(ch, &mut wt, l, 0.0, RunStatus::BoundExceeded, &xa[..n]);
+                any_done = true;
+                for xi in xa[..n].iter_mut() {
+                    xi[l] = 0.0;
+                }
             }
         }
-    }
-    let mut noise: Option<GroupNoise> = ctx
-        .batch
-        .inputs
-        .noise
-        .as_ref()
-        .map(|ns| GroupNoise::new(ns, spec.seed, spec.first_run + run0 as u64, lanes));
-    let mut countdown = ctx.check_every;
-    for k in 0..=n_steps {
-        inputs_at(ctx, k, run0, lanes, noise.as_mut(), &mut w);
-        let wv: &[Lane] = &w;
-        // One pass: x_(k+1) = [Phi | Gamma] [x_k; w_k] and y_k = C x_k; then
-        // dw_k = D w_k (the observed outputs are z_k = y_k + dw_k).
-        panel_matvec(b, &ctx.fused_panels, &xa[..n], wv, &mut xb);
-        panel_matvec(b, &ctx.out_d_panels, &[], wv, &mut dw);
-        sink.sample(k, &xb[n..], &dw, &wt);
-        if k == n_steps {
-            break;
+        let noise = ctx
+            .batch
+            .inputs
+            .noise
+            .as_ref()
+            .map(|ns| GroupNoise::new(ns, spec.seed, spec.first_run + run0 as u64, lanes));
+        Group {
+            run0,
+            lanes,
+            xb: vec![[0.0; LANES]; n + kch],
+            xa,
+            w: vec![[0.0; LANES]; ctx.drive.len()],
+            dw: vec![[0.0; LANES]; kch],
+            eta: vec![[0.0; LANES]; ctx.mode_rows],
+            wt,
+            thr,
+            any_done,
+            noise,
         }
-        let (x, xn) = (&xa[..n], &mut xb[..n]);
+    }
+
+    /// The outputs of step `k`: `dw_k = D w_k` and the sample `z_k = C x_k + D w_k`
+    /// (`C x_k` came with the fused product).
+    #[inline(always)]
+    fn sample<B: Backend, S: Sink>(&mut self, b: B, ctx: &Ctx, k: usize, sink: &mut S) {
+        panel_matvec(b, &ctx.out_d_panels, &[], &self.w, &mut self.dw);
+        sink.sample(k, &self.xb[ctx.n..], &self.dw, &self.wt);
+    }
+
+    /// The guard on `x_(k+1)`, then `x_(k+1)` becomes the state.
+    #[inline(always)]
+    fn advance<B: Backend>(&mut self, b: B, ctx: &Ctx, k: usize, ch: &mut Chunk) {
+        let n = ctx.n;
+        let thr = &self.thr;
+        let wt = &mut self.wt;
+        let (x, xn) = (&self.xa[..n], &mut self.xb[..n]);
         // The guard: the 1-norm of the state beyond its bound, or not finite (a NaN or
         // infinite entry makes the sum fail the test); the unstable modes beyond theirs.
         let mut norm1: Lane = [0.0; LANES];
@@ -243,24 +271,24 @@ pub fn chunk_impl<B: Backend, S: Sink>(
         for l in 0..LANES {
             out_of_bound |= (wt[l] != 0.0) & !within(norm1[l], thr.norm1[l]);
         }
-        let t_next = (k + 1) as f64 * spec.dt;
+        let t_next = (k + 1) as f64 * ctx.batch.spec.dt;
         if out_of_bound {
-            for l in 0..lanes {
+            for l in 0..self.lanes {
                 if wt[l] != 0.0 && !within(norm1[l], thr.norm1[l]) {
                     let why = if norm1[l].is_finite() {
                         RunStatus::BoundExceeded
                     } else {
                         RunStatus::NonFinite
                     };
-                    stop_lane(ch, &mut wt, l, t_next, why, x);
-                    any_done = true;
+                    stop_lane(ch, wt, l, t_next, why, x);
+                    self.any_done = true;
                 }
             }
         }
         if !thr.modes.is_empty() {
-            any_done |= unstable_growth(b, ctx, &thr, xn, &mut eta, ch, &mut wt, t_next, x);
+            self.any_done |= unstable_growth(b, ctx, thr, xn, &mut self.eta, ch, wt, t_next, x);
         }
-        if any_done {
+        if self.any_done {
             // stopped lanes restart from zero each step so they stay finite (select, not
             // multiply: inf * 0 would be NaN)
             for xi in xn.iter_mut() {
@@ -271,26 +299,13 @@ pub fn chunk_impl<B: Backend, S: Sink>(
                 }
             }
         }
-        std::mem::swap(&mut xa, &mut xb);
-        countdown -= 1;
-        if countdown == 0 {
-            countdown = ctx.check_every;
-            ctl.progress
-                .fetch_add((ctx.check_every * lanes) as u64, Ordering::Relaxed);
-            if ctl.cancel.load(Ordering::Relaxed) {
-                return Err(CoreError::Interrupted);
-            }
-            any_done |= sink_health(sink, ch, &mut wt, k + 1, spec.dt, &xa[..n]);
-        }
+        std::mem::swap(&mut self.xa, &mut self.xb);
     }
-    ctl.progress.fetch_add(
-        ((ctx.check_every - countdown) * lanes) as u64,
-        Ordering::Relaxed,
-    );
-    let x = &xa[..n];
-    sink_health(sink, ch, &mut wt, n_steps, spec.dt, x);
-    if ch.last_x.is_some() {
-        for l in 0..lanes {
+
+    /// Keep the final state of the runs that were not stopped.
+    fn finish(&self, n: usize, ch: &mut Chunk) {
+        let x = &self.xa[..n];
+        for l in 0..self.lanes {
             if ch.status[l] == RunStatus::Ok {
                 if let Some(keep) = ch.last_x.as_deref_mut() {
                     for (ki, xi) in keep.iter_mut().zip(x.iter()) {
@@ -300,7 +315,82 @@ pub fn chunk_impl<B: Backend, S: Sink>(
             }
         }
     }
-    sink.finish();
+}
+
+/// Simulate the runs of one or two groups (`chs`, each with its sink) with
+/// backend `b`. Two groups share each pass over the step matrix (one load of
+/// each coefficient for both), which matters once the matrix outgrows the
+/// first-level cache; each run's arithmetic is the same either way.
+#[inline(always)]
+pub fn chunk_impl<B: Backend, S: Sink>(
+    b: B,
+    ctx: &Ctx,
+    sinks: &mut [S],
+    ctl: &Control,
+    chs: &mut [Chunk],
+) -> CoreResult<()> {
+    if chs.is_empty() || chs.len() > 2 || sinks.len() != chs.len() {
+        return Err(CoreError::Internal {
+            msg: format!(
+                "{} groups with {} sinks in one pass",
+                chs.len(),
+                sinks.len()
+            ),
+        });
+    }
+    let n = ctx.n;
+    let spec = &ctx.batch.spec;
+    let n_steps = spec.n_steps;
+    let mut gs: Vec<Group> = chs.iter_mut().map(|ch| Group::new(b, ctx, ch)).collect();
+    let lanes: usize = gs.iter().map(|g| g.lanes).sum();
+    let mut countdown = ctx.check_every;
+    for k in 0..=n_steps {
+        for g in gs.iter_mut() {
+            inputs_at(ctx, k, g.run0, g.lanes, g.noise.as_mut(), &mut g.w);
+        }
+        // One pass: x_(k+1) = [Phi | Gamma] [x_k; w_k] and y_k = C x_k.
+        match gs.as_mut_slice() {
+            [g] => panel_matvec(b, &ctx.fused_panels, &g.xa[..n], &g.w, &mut g.xb),
+            [g, h] => panel_matvec2(
+                b,
+                &ctx.fused_panels,
+                [&g.xa[..n], &h.xa[..n]],
+                [&g.w, &h.w],
+                [&mut g.xb, &mut h.xb],
+            ),
+            _ => unreachable!("one or two groups, checked above"),
+        }
+        for (g, sink) in gs.iter_mut().zip(sinks.iter_mut()) {
+            g.sample(b, ctx, k, sink);
+        }
+        if k == n_steps {
+            break;
+        }
+        for (g, ch) in gs.iter_mut().zip(chs.iter_mut()) {
+            g.advance(b, ctx, k, ch);
+        }
+        countdown -= 1;
+        if countdown == 0 {
+            countdown = ctx.check_every;
+            ctl.progress
+                .fetch_add((ctx.check_every * lanes) as u64, Ordering::Relaxed);
+            if ctl.cancel.load(Ordering::Relaxed) {
+                return Err(CoreError::Interrupted);
+            }
+            for ((g, ch), sink) in gs.iter_mut().zip(chs.iter_mut()).zip(sinks.iter_mut()) {
+                g.any_done |= sink_health(sink, ch, &mut g.wt, k + 1, spec.dt, &g.xa[..n]);
+            }
+        }
+    }
+    ctl.progress.fetch_add(
+        ((ctx.check_every - countdown) * lanes) as u64,
+        Ordering::Relaxed,
+    );
+    for ((g, ch), sink) in gs.iter_mut().zip(chs.iter_mut()).zip(sinks.iter_mut()) {
+        sink_health(sink, ch, &mut g.wt, n_steps, spec.dt, &g.xa[..n]);
+        g.finish(n, ch);
+        sink.finish();
+    }
     Ok(())
 }
 

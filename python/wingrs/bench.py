@@ -20,7 +20,10 @@ The roofline: a float64 matrix product (numpy's BLAS, all cores) measured in the
 same run, against the engine on random stable systems of n = 12, 24, 48, 96
 states with noise on two inputs, energy of two outputs, counting the engine's
 useful floating-point work per run and step: ``2 (n + q)(n + p) + 2 q`` (the
-one-step matrix on state and input, the outputs, their squares).
+one-step matrix on state and input, the outputs, their squares). Each engine call
+does 2e10 of it, so that the call's fixed analysis (eigenvalues, step map and
+divergence bounds: about 10 ms at n = 96) is amortised as in Monte Carlo use;
+the runs are whole passes of two 8-run groups on every core.
 
 Imports: numpy, ``wingrs.closedloop``, ``wingrs.simulate``, ``wingrs.thesis`` (the
 W1 loop), ``wingrs.bench_peers``.
@@ -296,7 +299,7 @@ def _matmul_gflops(size: int = 1024) -> float:
 
 
 def roofline(sizes: tuple[int, ...] = (12, 24, 48, 96), repeats: int = 5, dt: float = 1e-3, steps: int = 1000,
-             work: float = 4e9, seed: int = 0) -> tuple[float, list[RooflineRow]]:
+             work: float = 2e10, seed: int = 0) -> tuple[float, list[RooflineRow]]:
     """The engine's useful GFLOP/s on random stable systems, and its fraction of a float64 matmul.
 
     Parameters
@@ -310,7 +313,8 @@ def roofline(sizes: tuple[int, ...] = (12, 24, 48, 96), repeats: int = 5, dt: fl
     steps : int, optional
         Steps per run.
     work : float, optional
-        Floating-point operations per engine call (sets the runs of each size).
+        Floating-point operations per engine call (sets the runs of each size; large enough
+        that the call's fixed analysis, O(n^3), is a small part of it).
     seed : int, optional
         Seed of the systems and the noise.
 
@@ -323,7 +327,9 @@ def roofline(sizes: tuple[int, ...] = (12, 24, 48, 96), repeats: int = 5, dt: fl
     p = q = 2
     systems = {n: _stable_system(n, rng, p, q) for n in sizes}
     flops = {n: 2.0 * (n + q) * (n + p) + 2.0 * q for n in sizes}
-    nruns = {n: max(64, int(work / (flops[n] * steps)) // 8 * 8) for n in sizes}
+    # whole passes of two 8-run groups on every thread, so no thread waits on a last short pass
+    unit = 16 * max(1, os.cpu_count() or 1)
+    nruns = {n: max(2 * unit, int(work / (flops[n] * steps)) // unit * unit) for n in sizes}
     mm: list[float] = []
     got: dict[int, list[float]] = {n: [] for n in sizes}
     for _ in range(repeats):

@@ -13,7 +13,10 @@
 
 use super::guard::Analysis;
 use super::isa::Isa;
-use super::kernel::{panels, run_chunk, Chunk, Control, Ctx, Lane, RunStatus, LANES};
+use super::kernel::{
+    groups_per_pass, panel_rows, panels, run_chunk, Chunk, Control, Ctx, Drive, Lane, RunStatus,
+    LANES,
+};
 use super::sink::{SummarySink, TrajSink};
 use super::spec::{Batch, Output};
 use crate::error::{CoreError, CoreResult};
@@ -61,45 +64,71 @@ pub fn buffer<T: Clone>(len: usize, fill: T, what: &str) -> CoreResult<Vec<T>> {
     Ok(v)
 }
 
-fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize]) -> Ctx<'a> {
+/// The input channels a batch drives (steps, an input array or noise), in order.
+fn drives(batch: &Batch) -> Vec<Drive> {
+    let p = batch.sys.p;
+    let noisy: Vec<usize> = batch
+        .inputs
+        .noise
+        .iter()
+        .flat_map(|ns| ns.active())
+        .map(|(c, _)| c)
+        .collect();
+    (0..p)
+        .map(|c| Drive {
+            channel: c,
+            steps: batch
+                .inputs
+                .steps
+                .iter()
+                .filter(|s| s.channel == c)
+                .map(|s| (s.amplitude, s.first_step, s.run))
+                .collect(),
+            noise: noisy.iter().position(|&n| n == c),
+        })
+        .filter(|d| batch.inputs.array.is_some() || !d.steps.is_empty() || d.noise.is_some())
+        .collect()
+}
+
+fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize], isa: Isa) -> Ctx<'a> {
     let sys = batch.sys;
     let (n, p) = (sys.n, sys.p);
-    let mut pg = Vec::with_capacity(n * (n + p));
-    for i in 0..n {
-        pg.extend_from_slice(&an.map.phi[i * n..(i + 1) * n]);
-        pg.extend_from_slice(&an.map.gamma[i * p..(i + 1) * p]);
-    }
+    let drive = drives(batch);
+    let cols: Vec<usize> = drive.iter().map(|d| d.channel).collect();
+    let pa = cols.len();
     let k = observed.len();
-    let mut csel = Vec::with_capacity(k * n);
-    let mut dsel = Vec::with_capacity(k * p);
-    for &c in observed {
-        csel.extend_from_slice(&sys.c[c * n..(c + 1) * n]);
-        dsel.extend_from_slice(&sys.d[c * p..(c + 1) * p]);
+    // [Phi Gamma; C 0] on [x; w_driven], row-major
+    let mut fused = Vec::with_capacity((n + k) * (n + pa));
+    for i in 0..n {
+        fused.extend_from_slice(&an.map.phi[i * n..(i + 1) * n]);
+        fused.extend(cols.iter().map(|&c| an.map.gamma[i * p + c]));
     }
-    let steps = batch
-        .inputs
-        .steps
-        .iter()
-        .map(|s| (s.channel, s.amplitude, s.first_step, s.run))
-        .collect();
+    let mut dsel = Vec::with_capacity(k * pa);
+    for &o in observed {
+        fused.extend_from_slice(&sys.c[o * n..(o + 1) * n]);
+        fused.extend(std::iter::repeat_n(0.0, pa));
+        dsel.extend(cols.iter().map(|&c| sys.d[o * p + c]));
+    }
     let mode_rows = an.guard.rows.len() / n.max(1);
+    let groups = groups_per_pass(isa, fused.len() * 8);
+    let rb = panel_rows(isa, groups);
     let mut c = Ctx {
         n,
         p,
         k,
-        step_panels: panels(&pg, n, n + p),
-        out_panels: panels(&csel, k, n),
+        drive,
+        fused_panels: panels(&fused, n + k, n + pa, rb),
         out_d_panels: if dsel.iter().any(|x| *x != 0.0) {
-            panels(&dsel, k, p)
+            panels(&dsel, k, pa, rb)
         } else {
             Vec::new()
         },
-        mode_panels: panels(&an.guard.rows, mode_rows, n),
+        mode_panels: panels(&an.guard.rows, mode_rows, n, rb),
         mode_rows,
-        steps,
         batch,
         guard: &an.guard,
         check_every: 1,
+        groups,
     };
     c.set_check_every();
     c
@@ -107,7 +136,7 @@ fn ctx<'a>(batch: &'a Batch<'a>, an: &'a Analysis, observed: &[usize]) -> Ctx<'a
 
 /// Multiply-adds of a whole batch (for the caller's choice of polling).
 pub fn work(batch: &Batch, an: &Analysis) -> u64 {
-    let c = ctx(batch, an, &batch.output.observed());
+    let c = ctx(batch, an, &batch.output.observed(), Isa::Portable);
     (c.work_per_run_step() as u64)
         .saturating_mul(batch.spec.runs as u64)
         .saturating_mul(batch.spec.n_steps as u64)
@@ -150,7 +179,7 @@ pub fn run_summary(
     let pos = |c: &usize| observed.iter().position(|o| o == c).unwrap_or(0);
     let energy_idx: Vec<usize> = energy.iter().map(pos).collect();
     let stat_idx: Vec<usize> = stats.iter().map(pos).collect();
-    let ctx = ctx(batch, an, &observed);
+    let ctx = ctx(batch, an, &observed, isa);
     let r = batch.spec.runs;
     let (ns, n) = (stats.len(), batch.sys.n);
     let n_trace = batch
@@ -173,36 +202,61 @@ pub fn run_summary(
         n_trace,
         energy_trace: buffer(r * ntw, 0.0, "the energy trace")?,
     };
+    let g = ctx.groups;
     let res: CoreResult<()> = in_pool(pool, || {
         out.energy
-            .par_chunks_mut(LANES)
-            .zip(out.energy_trace.par_chunks_mut(LANES * ntw))
-            .zip(out.rms.par_chunks_mut(LANES * nsw))
-            .zip(out.peak.par_chunks_mut(LANES * nsw))
-            .zip(out.final_state.par_chunks_mut(LANES * nw))
-            .zip(out.diverged_at.par_chunks_mut(LANES))
-            .zip(out.status.par_chunks_mut(LANES))
+            .par_chunks_mut(g * LANES)
+            .zip(out.energy_trace.par_chunks_mut(g * LANES * ntw))
+            .zip(out.rms.par_chunks_mut(g * LANES * nsw))
+            .zip(out.peak.par_chunks_mut(g * LANES * nsw))
+            .zip(out.final_state.par_chunks_mut(g * LANES * nw))
+            .zip(out.diverged_at.par_chunks_mut(g * LANES))
+            .zip(out.status.par_chunks_mut(g * LANES))
             .enumerate()
             .try_for_each(|(ci, ((((((e, tr), rms), pk), fin), div), st))| {
-                let lanes = e.len();
-                let mut sink = SummarySink::new(
-                    batch.spec.dt,
-                    batch.spec.n_steps,
-                    &energy_idx,
-                    &stat_idx,
-                    *rule,
-                    *trace_every,
-                    n_trace,
-                    [tr, e, rms, pk],
-                );
-                let mut last: Vec<Lane> = vec![[0.0; LANES]; n];
-                let mut ch = Chunk::new(ci * LANES, lanes, Some(&mut last));
-                run_chunk(isa, &ctx, &mut sink, ctl, &mut ch)?;
-                div.copy_from_slice(&ch.at[..lanes]);
-                status_codes(&ch.status, st);
-                for l in 0..lanes {
-                    for (i, xi) in last.iter().enumerate() {
-                        fin[l * n + i] = xi[l];
+                // the one or two groups of this pass, each with its sink and its slices
+                let mut sinks = Vec::with_capacity(g);
+                let mut lanes = Vec::with_capacity(g);
+                for ((((e, tr), rms), pk), gi) in e
+                    .chunks_mut(LANES)
+                    .zip(tr.chunks_mut(LANES * ntw))
+                    .zip(rms.chunks_mut(LANES * nsw))
+                    .zip(pk.chunks_mut(LANES * nsw))
+                    .zip(0..)
+                {
+                    lanes.push((ci * g + gi) * LANES..(ci * g + gi) * LANES + e.len());
+                    sinks.push(SummarySink::new(
+                        batch.spec.dt,
+                        batch.spec.n_steps,
+                        &energy_idx,
+                        &stat_idx,
+                        *rule,
+                        *trace_every,
+                        n_trace,
+                        [tr, e, rms, pk],
+                    ));
+                }
+                let mut last: Vec<Vec<Lane>> = vec![vec![[0.0; LANES]; n]; lanes.len()];
+                let mut chs: Vec<Chunk> = lanes
+                    .iter()
+                    .zip(last.iter_mut())
+                    .map(|(rr, keep)| Chunk::new(rr.start, rr.len(), Some(keep)))
+                    .collect();
+                run_chunk(isa, &ctx, &mut sinks, ctl, &mut chs)?;
+                let parts = div
+                    .chunks_mut(LANES)
+                    .zip(st.chunks_mut(LANES))
+                    .zip(fin.chunks_mut(LANES * nw));
+                for (((dv, sv), fv), ch) in parts.zip(chs.iter()) {
+                    let lanes = ch.lanes;
+                    dv.copy_from_slice(&ch.at[..lanes]);
+                    status_codes(&ch.status, sv);
+                    if let Some(keep) = ch.last_x.as_deref() {
+                        for l in 0..lanes {
+                            for (i, xi) in keep.iter().enumerate() {
+                                fv[l * n + i] = xi[l];
+                            }
+                        }
                     }
                 }
                 Ok(())
@@ -230,7 +284,7 @@ pub fn run_trajectories(
             msg: "run_trajectories needs a trajectory output".into(),
         });
     };
-    let ctx = ctx(batch, an, channels);
+    let ctx = ctx(batch, an, channels, isa);
     let decimate = *decimate;
     let n_times = batch.spec.n_steps / decimate + 1;
     let k = channels.len();
@@ -242,24 +296,31 @@ pub fn run_trajectories(
     let mut data = buffer(size, 0.0, "the trajectories")?;
     let mut div = buffer(runs, f64::INFINITY, "the stop times")?;
     let mut status = buffer(runs, 0u8, "the run status")?;
+    let g = ctx.groups;
     let res: CoreResult<()> = in_pool(pool, || {
-        data.par_chunks_mut(LANES * block)
-            .zip(div.par_chunks_mut(LANES))
-            .zip(status.par_chunks_mut(LANES))
+        data.par_chunks_mut(g * LANES * block)
+            .zip(div.par_chunks_mut(g * LANES))
+            .zip(status.par_chunks_mut(g * LANES))
             .enumerate()
             .try_for_each(|(ci, ((out, dv), st))| {
-                let lanes = dv.len();
-                let mut sink = TrajSink {
-                    decimate,
-                    n_times,
-                    k,
-                    out,
-                    bad: [None; LANES],
-                };
-                let mut ch = Chunk::new(ci * LANES, lanes, None);
-                run_chunk(isa, &ctx, &mut sink, ctl, &mut ch)?;
-                dv.copy_from_slice(&ch.at[..lanes]);
-                status_codes(&ch.status, st);
+                let mut sinks = Vec::with_capacity(g);
+                let mut chs = Vec::with_capacity(g);
+                for ((out, dv), gi) in out.chunks_mut(LANES * block).zip(dv.chunks(LANES)).zip(0..)
+                {
+                    sinks.push(TrajSink {
+                        decimate,
+                        n_times,
+                        k,
+                        out,
+                        bad: [None; LANES],
+                    });
+                    chs.push(Chunk::new((ci * g + gi) * LANES, dv.len(), None));
+                }
+                run_chunk(isa, &ctx, &mut sinks, ctl, &mut chs)?;
+                for ((dv, sv), ch) in dv.chunks_mut(LANES).zip(st.chunks_mut(LANES)).zip(&chs) {
+                    dv.copy_from_slice(&ch.at[..ch.lanes]);
+                    status_codes(&ch.status, sv);
+                }
                 Ok(())
             })
     });

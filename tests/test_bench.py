@@ -103,3 +103,12 @@ def test_numba_is_listed_only_when_importable():
     names = bench._contenders(w, 2, 2, 1, 1e-3, 0, bench.PEERS, W)
     assert ("numba prange RK4 (4 stages)" in names) == bench_peers.numba_available()
     assert wingrs.bench.run_w1 is bench.run_w1
+
+
+def test_roofline_in_a_fresh_process_has_the_same_rows():
+    # the same systems, runs and steps as in this process (the times differ, the shape does not)
+    mm, rows = bench.roofline_fresh((4, 8), repeats=1, steps=20, work=1e5)
+    _, here = bench.roofline((4, 8), repeats=1, steps=20, work=1e5)
+    assert mm > 0
+    assert [(r.n, r.runs, r.steps) for r in rows] == [(r.n, r.runs, r.steps) for r in here]
+    assert all(r.gflops > 0 and r.fraction_min <= r.fraction <= r.fraction_max for r in rows)

@@ -31,6 +31,7 @@ W1 loop), ``wingrs.bench_peers``.
 
 from __future__ import annotations
 
+import json
 import logging
 import os
 import statistics
@@ -49,8 +50,8 @@ from .lti import StateSpace
 from .simulate import WhiteNoise, simulate_summary, time_grid
 
 _log = logging.getLogger("wingrs.bench")
-__all__ = ["w1_loop", "BenchRow", "BenchReport", "run_w1", "RooflineRow", "roofline", "summary_peak_memory",
-           "PEERS"]
+__all__ = ["w1_loop", "BenchRow", "BenchReport", "run_w1", "RooflineRow", "roofline", "roofline_fresh",
+           "summary_peak_memory", "PEERS"]
 
 PEERS = ("numba_rk4", "numpy_rk4", "numpy_map", "lsim", "forced_response")
 
@@ -126,8 +127,8 @@ class BenchReport:
             lines.append(f"{r.tool:34s} {r.runs_timed:6d} {r.ms_per_run:10.4f} {r.ratio:9.3g} {spread:>17s} "
                          f"{r.max_rel_energy_diff:15.2e}")
         if self.roofline:
-            lines += ["", f"roofline: float64 matmul {self.matmul_gflops:.1f} GFLOP/s (median, all cores); "
-                          "engine useful GFLOP/s and fraction of it (median, min - max)"]
+            lines += ["", f"roofline (in a fresh process): float64 matmul {self.matmul_gflops:.1f} GFLOP/s (median, "
+                          "all cores); engine useful GFLOP/s and fraction of it (median, min - max)"]
             lines.append(f"{'n':>4s} {'runs':>7s} {'steps':>6s} {'GFLOP/s':>8s} {'fraction':>9s} {'(min - max)':>15s}")
             for f in self.roofline:
                 lines.append(f"{f.n:4d} {f.runs:7d} {f.steps:6d} {f.gflops:8.2f} {f.fraction:9.1%} "
@@ -274,7 +275,7 @@ def run_w1(runs: int = 10_000, t_end: float = 10.0, dt: float = 1e-3, subsample:
         rep.rows.append(BenchRow(name, n, statistics.median(per_run[name]) * 1e3, statistics.median(ratios),
                                  min(ratios), max(ratios), own if name.startswith("wingrs") else agree[name]))
     if roofline_sizes:
-        rep.matmul_gflops, rep.roofline = roofline(roofline_sizes, repeats=repeats, dt=dt, seed=seed)
+        rep.matmul_gflops, rep.roofline = roofline_fresh(roofline_sizes, repeats=repeats, dt=dt, seed=seed)
     rep.info["load_after"] = _load()
     return rep
 
@@ -345,6 +346,35 @@ def roofline(sizes: tuple[int, ...] = (12, 24, 48, 96), repeats: int = 5, dt: fl
         rows.append(RooflineRow(n, nruns[n], steps, statistics.median(got[n]), statistics.median(fr), min(fr),
                                 max(fr)))
     return statistics.median(mm), rows
+
+
+def roofline_fresh(sizes: tuple[int, ...] = (12, 24, 48, 96), repeats: int = 5, dt: float = 1e-3,
+                   steps: int = 1000, work: float = 2e10, seed: int = 0) -> tuple[float, list[RooflineRow]]:
+    """:func:`roofline` in a fresh process.
+
+    The peers of :func:`run_w1` leave thread pools behind (numba's, the BLAS's) that slow a
+    matrix product measured after them in the same process and would flatter the engine's
+    fraction; a fresh process measures the matmul and the engine under the same conditions.
+
+    Parameters
+    ----------
+    sizes, repeats, dt, steps, work, seed
+        As for :func:`roofline`.
+
+    Returns
+    -------
+    (float, list of RooflineRow)
+    """
+    code = (
+        "import json\n"
+        "from wingrs.bench import roofline\n"
+        f"mm, rows = roofline({tuple(int(n) for n in sizes)!r}, repeats={int(repeats)}, dt={float(dt)!r}, "
+        f"steps={int(steps)}, work={float(work)!r}, seed={int(seed)})\n"
+        "print(json.dumps([mm, [r.__dict__ for r in rows]]))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    mm, rows = json.loads(out.strip().splitlines()[-1])
+    return float(mm), [RooflineRow(**r) for r in rows]
 
 
 def summary_peak_memory(runs: int = 100_000, t_end: float = 10.0, dt: float = 1e-3) -> dict[str, float]:

@@ -235,10 +235,8 @@ def _verdicts(model: WingModel) -> list[Verdict]:
     return verdict_table(model, computed_values(model))
 
 
-def _scheduled(model: WingModel, ch5: Any) -> dict[str, Any]:
-    from ..thesis.cases import lqg_baseline
-
-    return scheduled_flutter(model, ch5, lqg_baseline(ch5, model=model))
+def _scheduled(model: WingModel, ch5: Any, lqg: Any) -> dict[str, Any]:
+    return scheduled_flutter(model, ch5, lqg)
 
 
 def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Callable[[str], None],
@@ -261,7 +259,7 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
     say("printed numbers")
     verdicts = _verdicts(cases.model)
     claims = check_claims(data)
-    scheduled = _scheduled(cases.model, cases.ch5)
+    scheduled = _scheduled(cases.model, cases.ch5, lqg)  # the same LQG baseline, computed once
     say("beyond the thesis")
     beyond = compute_beyond(data, lqg, runs=max(50, runs // 8), seed=seed, scheduled=scheduled)
     study = _thesis_study(data, lqg, max(50, runs // 4), seed)

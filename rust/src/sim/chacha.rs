@@ -22,7 +22,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::convert::Infallible;
 
-const BLOCKS: usize = 16;
+/// Blocks computed at a time (one buffer: `16 * BLOCKS` words).
+pub const BLOCKS: usize = 16;
 const CONSTANTS: [u32; 4] = [0x6170_7865, 0x3320_646e, 0x7962_2d32, 0x6b20_6574];
 
 /// ChaCha8 stream `stream` of the 256-bit key derived from `seed`.
@@ -82,6 +83,15 @@ impl ChaCha8Stream {
         }
         self.counter = self.counter.wrapping_add(BLOCKS as u64);
         self.pos = 0;
+    }
+
+    /// The next buffer of [`BLOCKS`] blocks, word-major (`[w][b]`: word `w` of block `b`),
+    /// for a caller that takes whole buffers only (the stream is at a buffer boundary).
+    pub fn next_buffer(&mut self) -> &[[u32; BLOCKS]; 16] {
+        debug_assert_eq!(self.pos, 16 * BLOCKS, "next_buffer after a partial buffer");
+        self.refill();
+        self.pos = 16 * BLOCKS;
+        &self.buf
     }
 
     /// The next 32-bit word of the keystream.

@@ -15,8 +15,10 @@
 //!
 //! Imports: `error`, `sim::normal`, `sim::lane`.
 
+use super::chacha::{key_from_seed, ChaCha8Stream};
+use super::isa::Isa;
 use super::lane::{Lane, LANES};
-use super::normal::{NormalStream, BATCH};
+use super::normal::{transform_buffer_with, NormalStream, BATCH};
 use crate::error::{CoreError, CoreResult};
 
 /// Held Gaussian white noise: `std[c]` per input channel, a new value every `hold` steps.
@@ -117,7 +119,9 @@ impl RunNoise {
 /// Lane `l` holds the values of run `run0 + l`'s stream, exactly those a
 /// [`RunNoise`] of that run gives, step by step; unused lanes hold zeros.
 pub struct GroupNoise {
-    streams: Vec<NormalStream>,
+    /// The keystream of each lane's run, taken a whole buffer (one batch) at a time.
+    streams: Vec<ChaCha8Stream>,
+    isa: Isa,
     active: Vec<(usize, f64)>,
     hold: usize,
     countdown: usize,
@@ -133,10 +137,12 @@ impl GroupNoise {
     pub fn new(spec: &NoiseSpec, seed: u64, first: u64, lanes: usize) -> Self {
         debug_assert!(lanes <= LANES);
         let active = spec.active();
+        let (key, isa) = (key_from_seed(seed), Isa::detect());
         GroupNoise {
             streams: (0..lanes as u64)
-                .map(|l| NormalStream::new(seed, first + l))
+                .map(|l| ChaCha8Stream::with_key(key, first + l, isa))
                 .collect(),
+            isa,
             held: vec![[0.0; LANES]; active.len()],
             active,
             hold: spec.hold,
@@ -148,12 +154,8 @@ impl GroupNoise {
 
     /// The next batch of every lane's stream, transposed into `buf`.
     fn refill(&mut self) {
-        let mut one = [0.0; BATCH];
         for (l, st) in self.streams.iter_mut().enumerate() {
-            st.next_batch(&mut one);
-            for (b, v) in self.buf.iter_mut().zip(one.iter()) {
-                b[l] = *v;
-            }
+            transform_buffer_with(self.isa, st.next_buffer(), &mut self.buf, l);
         }
         self.pos = 0;
     }

@@ -34,15 +34,17 @@
 //! 0.96. A gain of about 6 % on W1, much less than the sampler's own 1.8x (where the
 //! rest of W1's time goes has not been broken down further).
 //!
-//! Imports: `sim::isa` (the instruction-set proofs), `sim::chacha`.
+//! Imports: `sim::isa` (the instruction-set proofs), `sim::chacha`, `sim::lane`.
 
 #![allow(clippy::excessive_precision)] // fdlibm's constants, digit for digit as its source prints them
 
-use super::chacha::ChaCha8Stream;
+use super::chacha::{ChaCha8Stream, BLOCKS};
 use super::isa::Isa;
+use super::lane::{Lane, LANES};
 
-/// Values per batch (two words a pair).
+/// Values per batch (two words a pair): the 64-bit words of one ChaCha buffer.
 pub const BATCH: usize = 128;
+const _: () = assert!(BATCH == 8 * BLOCKS);
 const HALF: usize = BATCH / 2;
 
 const EXP_ONE: u64 = 0x3FF0_0000_0000_0000;
@@ -126,16 +128,78 @@ pub fn sincos_turns(x: u64) -> (f64, f64) {
     }
 }
 
+/// One pair of the transform: `(z_i, z_{64+i})` from the words `w_i`, `w_{64+i}`.
+#[inline(always)]
+fn pair(wu: u64, wt: u64) -> (f64, f64) {
+    let u = f64::from_bits(EXP_ONE | (wu >> 12)) - 1.0 + f64::EPSILON / 2.0;
+    let r = (-2.0 * ln_positive(u)).sqrt();
+    let (s, c) = sincos_turns(wt >> 12);
+    (r * c, r * s)
+}
+
 /// One batch of the transform (see the module documentation).
 #[inline(always)]
 fn transform(words: &[u64; BATCH], out: &mut [f64; BATCH]) {
     let (lo, hi) = out.split_at_mut(HALF);
     for i in 0..HALF {
-        let u = f64::from_bits(EXP_ONE | (words[i] >> 12)) - 1.0 + f64::EPSILON / 2.0;
-        let r = (-2.0 * ln_positive(u)).sqrt();
-        let (s, c) = sincos_turns(words[HALF + i] >> 12);
-        lo[i] = r * c;
-        hi[i] = r * s;
+        (lo[i], hi[i]) = pair(words[i], words[HALF + i]);
+    }
+}
+
+/// The batch of one ChaCha buffer (sixteen blocks, word-major: `buf[w][b]`) into lane
+/// `l` of `out` (`out[i][l]` = value `i`), straight from the keystream's layout: the
+/// `u64` word `i = 8 b + j` is `buf[2 j][b] | buf[2 j + 1][b] << 32`, so pairs `i`
+/// and `64 + i` of eight blocks at a time are two contiguous rows. The same pairs, so
+/// the same bits, as [`transform`] of the words in order.
+#[inline(always)]
+fn transform_buffer(buf: &[[u32; BLOCKS]; 16], out: &mut [Lane], l: usize) {
+    debug_assert!(out.len() == BATCH && l < LANES);
+    for j in 0..8 {
+        let (mut zl, mut zh) = ([0.0; 8], [0.0; 8]);
+        for b in 0..8 {
+            let wu = (buf[2 * j][b] as u64) | ((buf[2 * j + 1][b] as u64) << 32);
+            let wt = (buf[2 * j][b + 8] as u64) | ((buf[2 * j + 1][b + 8] as u64) << 32);
+            (zl[b], zh[b]) = pair(wu, wt);
+        }
+        for b in 0..8 {
+            out[8 * b + j][l] = zl[b];
+            out[HALF + 8 * b + j][l] = zh[b];
+        }
+    }
+}
+
+/// # Safety
+/// The CPU must have AVX-512 F/DQ/VL (the caller holds an `Avx512Token`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
+unsafe fn transform_buffer_avx512(buf: &[[u32; BLOCKS]; 16], out: &mut [Lane], l: usize) {
+    transform_buffer(buf, out, l)
+}
+
+/// # Safety
+/// The CPU must have AVX2 and FMA (the caller holds an `Avx2Token`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn transform_buffer_avx2(buf: &[[u32; BLOCKS]; 16], out: &mut [Lane], l: usize) {
+    transform_buffer(buf, out, l)
+}
+
+/// [`transform_buffer`] compiled for `isa` (the same bits on every instruction set).
+pub fn transform_buffer_with(isa: Isa, buf: &[[u32; BLOCKS]; 16], out: &mut [Lane], l: usize) {
+    assert!(
+        out.len() == BATCH && l < LANES,
+        "a batch of {BATCH} lane vectors and a lane below {LANES}"
+    );
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: an `Isa::Avx512` holds an `Avx512Token`, made only by `Avx512Token::new`
+        // after `is_x86_feature_detected!` found AVX-512 F/DQ/VL, AVX2 and FMA.
+        Isa::Avx512(_) => unsafe { transform_buffer_avx512(buf, out, l) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: an `Isa::Avx2Fma` holds an `Avx2Token`, made only after
+        // `is_x86_feature_detected!` found AVX2 and FMA.
+        Isa::Avx2Fma(_) => unsafe { transform_buffer_avx2(buf, out, l) },
+        _ => transform_buffer(buf, out, l),
     }
 }
 
@@ -215,17 +279,6 @@ impl NormalStream {
         v
     }
 
-    /// The next [`BATCH`] values (transformed straight into `out` when the
-    /// stream is at a batch boundary, as it is when only batches are taken).
-    pub fn next_batch(&mut self, out: &mut [f64; BATCH]) {
-        if self.pos == BATCH {
-            self.rng.fill_u64(&mut self.words);
-            transform_with(self.isa, &self.words, out);
-        } else {
-            self.fill(out);
-        }
-    }
-
     /// The next `out.len()` values.
     pub fn fill(&mut self, out: &mut [f64]) {
         let mut done = 0;
@@ -289,6 +342,34 @@ mod tests {
 
     fn same_bits(a: &[f64], b: &[f64]) -> bool {
         a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    }
+
+    #[test]
+    fn a_buffer_transformed_into_a_lane_is_the_batch_of_its_words() {
+        for isa in Isa::supported() {
+            for stream in [0u64, 3, 1 << 40] {
+                let mut a =
+                    ChaCha8Stream::with_key(super::super::chacha::key_from_seed(9), stream, isa);
+                let mut b = a.clone();
+                for _ in 0..3 {
+                    let mut words = [0u64; BATCH];
+                    a.fill_u64(&mut words);
+                    let mut want = [0.0; BATCH];
+                    transform_with(isa, &words, &mut want);
+                    let mut out = vec![[f64::NAN; LANES]; BATCH];
+                    transform_buffer_with(isa, b.next_buffer(), &mut out, 5);
+                    for i in 0..BATCH {
+                        assert_eq!(
+                            out[i][5].to_bits(),
+                            want[i].to_bits(),
+                            "{} value {i}",
+                            isa.name()
+                        );
+                        assert!(out[i][4].is_nan(), "only lane 5 is written");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -23,16 +23,12 @@ impl Backend for Avx512 {
             let mut acc = [_mm512_setzero_pd(); RB];
             let (dx, dw) = data.split_at(x.len() * RB);
             // two plain loops (x, then w): a chained iterator tests its state every column
-            for (col, xj) in dx.chunks_exact(RB).zip(x) {
-                let xv = _mm512_loadu_pd(xj.as_ptr());
-                for r in 0..RB {
-                    acc[r] = _mm512_fmadd_pd(_mm512_set1_pd(*col.get_unchecked(r)), xv, acc[r]);
-                }
-            }
-            for (col, wj) in dw.chunks_exact(RB).zip(w) {
-                let wv = _mm512_loadu_pd(wj.as_ptr());
-                for r in 0..RB {
-                    acc[r] = _mm512_fmadd_pd(_mm512_set1_pd(*col.get_unchecked(r)), wv, acc[r]);
+            for (d, v) in [(dx, x), (dw, w)] {
+                for (col, vj) in d.chunks_exact(RB).zip(v) {
+                    let vv = _mm512_loadu_pd(vj.as_ptr());
+                    for r in 0..RB {
+                        acc[r] = _mm512_fmadd_pd(_mm512_set1_pd(*col.get_unchecked(r)), vv, acc[r]);
+                    }
                 }
             }
             for r in 0..RB {
@@ -58,20 +54,14 @@ impl Backend for Avx512 {
             let mut a1 = [_mm512_setzero_pd(); RB];
             let (dx, dw) = data.split_at(x[0].len() * RB);
             // each coefficient is loaded once and multiplied into both groups
-            for ((col, p0), p1) in dx.chunks_exact(RB).zip(x[0]).zip(x[1]) {
-                let (v0, v1) = (_mm512_loadu_pd(p0.as_ptr()), _mm512_loadu_pd(p1.as_ptr()));
-                for r in 0..RB {
-                    let c = _mm512_set1_pd(*col.get_unchecked(r));
-                    a0[r] = _mm512_fmadd_pd(c, v0, a0[r]);
-                    a1[r] = _mm512_fmadd_pd(c, v1, a1[r]);
-                }
-            }
-            for ((col, p0), p1) in dw.chunks_exact(RB).zip(w[0]).zip(w[1]) {
-                let (v0, v1) = (_mm512_loadu_pd(p0.as_ptr()), _mm512_loadu_pd(p1.as_ptr()));
-                for r in 0..RB {
-                    let c = _mm512_set1_pd(*col.get_unchecked(r));
-                    a0[r] = _mm512_fmadd_pd(c, v0, a0[r]);
-                    a1[r] = _mm512_fmadd_pd(c, v1, a1[r]);
+            for (d, v0, v1) in [(dx, x[0], x[1]), (dw, w[0], w[1])] {
+                for ((col, p0), p1) in d.chunks_exact(RB).zip(v0).zip(v1) {
+                    let (u0, u1) = (_mm512_loadu_pd(p0.as_ptr()), _mm512_loadu_pd(p1.as_ptr()));
+                    for r in 0..RB {
+                        let c = _mm512_set1_pd(*col.get_unchecked(r));
+                        a0[r] = _mm512_fmadd_pd(c, u0, a0[r]);
+                        a1[r] = _mm512_fmadd_pd(c, u1, a1[r]);
+                    }
                 }
             }
             let [o0, o1] = out;

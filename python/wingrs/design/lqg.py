@@ -1,4 +1,5 @@
-"""An LQG baseline: optimal state feedback with a Kalman estimator, by python-control.
+"""An LQG baseline: optimal state feedback with a Kalman estimator (``control.lqr`` and ``control.lqe``'s
+solution, from scipy's Riccati solver).
 
 Design model: the plant plus a first-order model of the output disturbance,
 ``d' = -w_d d + w_2``, ``y = C x + d`` (states ``[x; d]``), so that the controller can
@@ -12,7 +13,7 @@ with least effort fair.
 
 Holds: :class:`LqgDesign`, :func:`lqg_design`, :func:`lqg_for_suppression` and
 :func:`dc_suppression`.
-May import: numpy, scipy, python-control, ``wingrs._validation``, ``wingrs._equality``,
+May import: numpy, scipy, ``wingrs._validation``, ``wingrs._equality``,
 ``wingrs.closedloop``, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.model``,
 ``wingrs.design._plant``, ``wingrs.design.stability``.
 """
@@ -104,8 +105,6 @@ def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_ba
     DesignWarning
         If the loop's stability on ``plant`` and on the full model disagree.
     """
-    import control
-
     if not isinstance(plant, StateSpace):
         raise InputError(f"`plant` must be a wingrs.StateSpace; got {type(plant).__name__}")
     if model is not None and not isinstance(model, WingModel):
@@ -130,8 +129,8 @@ def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_ba
     aug = StateSpace(Aa, Ba, Ca, np.zeros((m, m)))
     Q = qv * Ca.T @ Ca
     try:
-        K, _, _ = control.lqr(Aa, Ba, 0.5 * (Q + Q.T), np.eye(m))
-        L, _, _ = control.lqe(Aa, Ga, Ca, np.eye(2 * m), rv * np.eye(m))
+        K = _lqr(Aa, Ba, 0.5 * (Q + Q.T), np.eye(m))
+        L = _lqr(Aa.T, Ca.T, Ga @ Ga.T, rv * np.eye(m)).T  # the Kalman gain: the dual regulator problem
     except (ValueError, np.linalg.LinAlgError) as exc:  # scipy's Riccati solvers on an ill-conditioned problem
         raise DesignError(f"the LQG Riccati equations have no reliable solution for `q` = {qv:g}, `rho` = {rv:g} "
                           f"on this plant ({exc}); try another weight, or the reduced plant") from None
@@ -247,6 +246,18 @@ def lqg_for_suppression(target: float, model: WingModel, v: float | None = None,
                           f"{ghi + t:.2f} %)")
     logq = brentq(gap, lo, hi, xtol=1e-10)
     return lqg_design(plant, 10.0**logq, rho=rho, Ss=Ss, model=mdl, v=vv, reduced=reduced)
+
+
+def _lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """The regulator gain ``R^-1 B' X`` of ``A' X + X A - X B R^-1 B' X + Q = 0``.
+
+    What ``control.lqr`` (and, on the dual problem, ``control.lqe``) computes without slycot:
+    the same scipy solver and the same solve, so the same bits, without importing python-control.
+    """
+    from scipy.linalg import solve_continuous_are
+
+    X = solve_continuous_are(A, B, Q, R)
+    return np.linalg.solve(R, B.T @ X)
 
 
 def _quiet_lqg(plant: StateSpace, q: float, rho: float, Ss: Any, model: WingModel, v: float,

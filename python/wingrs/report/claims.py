@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..metrics import step_info
 from ..simulate import TimeResponse
 from ..thesis.cases import SPEEDS
 from .data import ReproductionData
@@ -47,21 +48,9 @@ class Claim:
 
 
 def _info(resp: TimeResponse, out: str, inp: str, y_final: float | None = None) -> dict[str, float]:
-    """python-control's step metrics of one response; a rise time never completed is NaN.
-
-    ``control.step_info`` takes the first sample past 10 % and past 90 % of the final
-    value and fails (IndexError) when there is none; then the rise time is NaN and the
-    other metrics are computed with both limits at 0 (reached at the first sample).
-    """
-    import control
-
-    y = np.asarray(resp.outputs[out, inp], dtype=float)
-    try:
-        return dict(control.step_info(y, T=resp.time, yfinal=y_final))
-    except IndexError:
-        info = dict(control.step_info(y, T=resp.time, yfinal=y_final, RiseTimeLimits=(0.0, 0.0)))
-        info["RiseTime"] = float("nan")
-        return info
+    """python-control's step metrics of one response (:func:`wingrs.metrics.step_info`); a rise never
+    completed within the record has a NaN rise time."""
+    return step_info(resp.channel(out, inp), resp.time, yfinal=y_final)
 
 
 def _time(t: float) -> float:
@@ -101,8 +90,8 @@ def _reduction(data: ReproductionData) -> list[Claim]:
     claims: list[Claim] = []
     # Chapter 3 / 7: the reduction changes the open-loop behaviour only slightly.
     full, red = data.open_loop["full"], data.open_loop["reduced"]
-    diff = np.max(np.abs(full.outputs - red.outputs)) / np.max(np.abs(full.outputs))
-    dcf = np.abs(full.outputs[:, :, -1])
+    diff = np.max(np.abs(full.y - red.y)) / np.max(np.abs(full.y))
+    dcf = np.abs(full.y[:, :, -1])
     claims.append(Claim(
         "reduction", "Sections 3.1 and 7.1", "Dropping the s^2 terms of the numerator changes the open-loop "
         "responses only slightly ('the correspondence is excellent').",
@@ -145,13 +134,13 @@ def _inner_loop(data: ReproductionData) -> list[Claim]:
         SUPPORTED if max(_time(r['RiseTime']) for r in ri) <= 0.1 else CONTRADICTED))
     # Oscillation amplitude = largest excursion beyond the final value. Open loop: unit steps on both forces
     # (the reading of figures 7.1/7.2 that matches the printed 1.3e-3 and 1.8e-3 best); inner loop: rbar step.
-    both = full.outputs.sum(axis=1)  # (outputs, T): superposition of the two single-force steps
+    both = full.y.sum(axis=1)  # (outputs, T): superposition of the two single-force steps
     def beyond(y: np.ndarray) -> np.ndarray:  # overshoot amplitude past the final value
         yf = y[:, -1:]
         return np.max(np.sign(yf) * (y - yf), axis=1)
 
     ol_amp = beyond(both)
-    inn = np.array([data.ch4_inner.outputs[o, "rbar"] for o in Y])
+    inn = np.array([data.ch4_inner.channel(o, "rbar") for o in Y])
     in_amp = beyond(inn)
     ratio = ol_amp / in_amp
     claims.append(Claim(

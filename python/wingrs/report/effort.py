@@ -62,8 +62,8 @@ def step_effort(resp: TimeResponse, forces: Sequence[str], disturbances: Sequenc
     -------
     StepEffort
     """
-    peak = np.array([[np.max(np.abs(resp.outputs[f, d])) for d in disturbances] for f in forces])
-    rms = np.array([[np.sqrt(np.mean(resp.outputs[f, d] ** 2)) for d in disturbances] for f in forces])
+    peak = np.array([[np.max(np.abs(resp.channel(f, d))) for d in disturbances] for f in forces])
+    rms = np.array([[np.sqrt(np.mean(resp.channel(f, d) ** 2)) for d in disturbances] for f in forces])
     return StepEffort(list(forces), list(disturbances), peak, rms)
 
 

@@ -51,7 +51,7 @@ def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str
         for c, out in enumerate(outputs):
             ax = axes[r, c]
             for label, resp in curves.items():
-                t, y = resp.time, resp.outputs[out, inp]
+                t, y = resp.time, resp.channel(out, inp)
                 step = max(1, t.size // 800)
                 ax.plot(t[::step], y[::step], lw=1.1, label=label)
             ax.set_title(f"{title}: {_NAMES.get(out, out)}", fontsize="small")
@@ -247,7 +247,7 @@ def _open_loop(fig: Any, data: ReproductionData) -> None:
     for ax, (title, curves, inp) in zip(axes.ravel(), rows, strict=True):
         resp = next(iter(curves.values()))
         for out, name in (("q[0]", "q1, leading edge"), ("q[1]", "q2, trailing edge")):
-            ax.plot(resp.time, resp.outputs[out, inp], lw=1.0, label=name)
+            ax.plot(resp.time, resp.channel(out, inp), lw=1.0, label=name)
         ax.set_title(title, fontsize="small")
         ax.set_ylabel(DEFLECTION, fontsize="small")
         ax.set_xlabel(_TIME)

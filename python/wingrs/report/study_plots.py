@@ -84,7 +84,7 @@ def _steps(fig: Any, s: ModelStudy) -> None:
             ax = axes[i, j]
             for d in designs:
                 if inp in (d.steps.trace_keys or []):
-                    ax.plot(d.steps.time, d.steps.outputs[y, inp], lw=1.0, label=d.label)
+                    ax.plot(d.steps.time, d.steps.channel(y, inp), lw=1.0, label=d.label)
             ax.set_title(f"{y} after a unit step on {inp}", fontsize="x-small")
             ax.set_ylabel(f"{y} ({s.settings.units.deflection})", fontsize="x-small")
             ax.grid(True, alpha=0.3)
@@ -100,7 +100,7 @@ def _force(fig: Any, s: ModelStudy) -> None:
     for ax, dl in zip(axes, deltas, strict=True):
         for d in designs:
             for i in range(len(deltas)):
-                ax.plot(d.steps.time, np.abs(d.steps.outputs[f"f[{i}]", dl]), lw=1.0, ls="-" if i == 0 else "--",
+                ax.plot(d.steps.time, np.abs(d.steps.channel(f"f[{i}]", dl)), lw=1.0, ls="-" if i == 0 else "--",
                         label=f"{d.label}: |f[{i}]|")
         if lim is not None:
             ax.axhline(lim, color="k", lw=1.2, label=f"force limit {lim:g}")

@@ -15,6 +15,7 @@ import copy
 import enum
 import math
 import numbers
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -240,9 +241,10 @@ def _label_index(labels: Sequence[str], key: str | int, what: str) -> int:
 def _squeeze(sig: np.ndarray, issiso: bool, squeeze: bool | None, transpose: bool) -> np.ndarray:
     """python-control's squeeze and transpose rules for a time response signal."""
     if squeeze is None:
-        import control
-
-        squeeze = control.config.defaults["control.squeeze_time_response"]
+        # python-control's setting; a user who changed it has imported python-control, and its default is
+        # None (importing python-control just to read that would cost about 2 s)
+        control = sys.modules.get("control")
+        squeeze = None if control is None else control.config.defaults["control.squeeze_time_response"]
     if squeeze is True:
         sig = np.squeeze(sig)
     elif squeeze is None and issiso:
@@ -354,6 +356,30 @@ class TimeResponse(_Runs):
         from control.iosys import NamedSignal  # type: ignore[import-untyped]
 
         return NamedSignal(sig, labels, self.trace_keys)
+
+    def channel(self, output: str | int, trace: str | int | None = None) -> np.ndarray:
+        """The samples (T,) of one output in one trace, by name or index: a plain array, whatever the
+        squeeze and transpose settings (``outputs[output, trace]`` without the named-signal wrapper).
+
+        Parameters
+        ----------
+        output : str or int
+            An output label or index.
+        trace : str or int, optional
+            A trace key (the stepped input of a step response) or index; may be omitted when there is
+            no trace axis or a single trace.
+        """
+        i = _label_index(self.output_labels, output, "output")
+        if self.y.ndim == 2:
+            if trace not in (None, 0):
+                raise InputError(f"this response has no trace axis; got trace {trace!r}")
+            return self.y[i]
+        if trace is None:
+            if self.ntraces != 1:
+                raise InputError(f"name a trace of the {self.ntraces}: `trace` is required")
+            return self.y[i, 0]
+        keys = self.trace_keys if self.trace_keys is not None else [str(k) for k in range(self.ntraces)]
+        return self.y[i, _label_index(keys, trace, "trace")]
 
     @property
     def time(self) -> np.ndarray:
@@ -486,7 +512,7 @@ class SummaryResult(_Runs):
         -------
         mean, low, high : ndarray, shape (K,)
         """
-        from scipy import stats
+        from scipy.special import ndtri  # the normal quantile (scipy.stats.norm.ppf, without importing stats)
 
         if self.energy_trace.size == 0:
             raise InputError("no energy trace: simulate with energy_interval=<seconds>")
@@ -498,7 +524,7 @@ class SummaryResult(_Runs):
         mean = tr.mean(axis=0)
         if tr.shape[0] == 1:
             return mean, np.full_like(mean, -np.inf), np.full_like(mean, np.inf)
-        half = stats.norm.ppf(0.5 + level / 2) * tr.std(axis=0, ddof=1) / np.sqrt(tr.shape[0])
+        half = ndtri(0.5 + level / 2) * tr.std(axis=0, ddof=1) / np.sqrt(tr.shape[0])
         return mean, mean - half, mean + half
 
     @property
@@ -519,7 +545,7 @@ class SummaryResult(_Runs):
         -------
         mean, half_width : float
         """
-        from scipy import stats
+        from scipy.special import ndtri  # the normal quantile (scipy.stats.norm.ppf, without importing stats)
 
         if not 0 < level < 1:
             raise InputError(f"`level` must be in (0, 1); got {level}")
@@ -528,7 +554,7 @@ class SummaryResult(_Runs):
             raise InputError("every run diverged; there is no energy to average")
         e = self.energy[ok]
         se = e.std(ddof=1) / math.sqrt(e.size) if e.size > 1 else math.inf
-        return float(e.mean()), float(stats.norm.ppf(0.5 + level / 2) * se)
+        return float(e.mean()), float(ndtri(0.5 + level / 2) * se)
 
     def stat(self, name: str | int, kind: str = "rms") -> np.ndarray:
         """RMS or peak of one statistics output, shape (runs,).

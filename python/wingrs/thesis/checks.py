@@ -255,11 +255,11 @@ def _chapters6to9(model: WingModel) -> dict[str, float]:
     na = nyquist_array_design(model=model)
     out["eq6.2/G0inv/11"], out["eq6.2/G0inv/12"], out["eq6.2/G0inv/22"] = na.Kp[0, 0], na.Kp[0, 1], na.Kp[1, 1]
     out["eq6.3/k"] = float(na.prefilter[0])
-    both = simulate(model.state_space(0.0), t_end=5.0, dt=1e-3, steps=[Step(0), Step(1)]).outputs
+    both = simulate(model.state_space(0.0), t_end=5.0, dt=1e-3, steps=[Step(0), Step(1)]).y
     out["ch7/open peak q1"], out["ch7/open peak q2"] = np.abs(both).max(axis=1)
     ch4 = chapter4_design(0.0, model=model)
     inner = simulate(ch4.closed_loop(0.0, reduced=True, structure="inner"), t_end=2.0, dt=1e-3, steps=[Step("rbar")],
-                     output_indices=["y[0]", "y[1]"]).outputs
+                     output_indices=["y[0]", "y[1]"]).y
     out["ch7/inner peak q1"], out["ch7/inner peak q2"] = np.abs(inner).max(axis=1)
     ch5 = chapter5_design(model=model)
     Y, D = ["y[0]", "y[1]"], ["delta[0]", "delta[1]"]

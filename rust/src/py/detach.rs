@@ -3,12 +3,18 @@
 //! cancel flag the work checks (so a batch stops within a second). The one
 //! detach-and-poll helper of the bindings: the engine calls [`run_detached`],
 //! the model layer [`detached_cancellable`] (the same loop without progress).
+//!
+//! Also the pool of work given no thread count ([`default_pool`]): rayon's global pool in
+//! the process that loaded the module, and a pool of its own in a process forked from it
+//! (the global pool's threads do not survive `fork`, and work sent to them would wait
+//! forever: a `multiprocessing` fork worker would hang on its first simulation).
 
 use super::errors::guarded;
 use crate::error::{CoreError, CoreResult};
 use crate::sim::kernel::Control;
 use pyo3::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::Mutex;
 use std::time::Duration;
 
 const POLL: Duration = Duration::from_millis(50);
@@ -19,6 +25,56 @@ const INLINE_WORK: u64 = 1 << 27;
 
 fn internal(msg: impl Into<String>) -> CoreError {
     CoreError::Internal { msg: msg.into() }
+}
+
+/// The process that loaded the module (its rayon global pool is the default pool).
+static LOADED_BY: AtomicU32 = AtomicU32::new(0);
+
+/// The default pool of a forked process: (its process id, its pool), built on first use.
+/// Pools of earlier processes (inherited through `fork`, their threads gone) are leaked.
+static FORKED_POOL: Mutex<Option<(u32, &'static rayon::ThreadPool)>> = Mutex::new(None);
+
+/// Record the loading process (called once, when the module is initialised).
+pub fn record_loading_process() {
+    LOADED_BY.store(std::process::id(), Ordering::Relaxed);
+}
+
+/// The pool for work given no thread count: None (rayon's global pool) in the process that
+/// loaded the module; in a process forked from it, a pool of that process's own with rayon's
+/// default number of threads.
+pub fn default_pool() -> CoreResult<Option<&'static rayon::ThreadPool>> {
+    let me = std::process::id();
+    if LOADED_BY.load(Ordering::Relaxed) == me {
+        return Ok(None);
+    }
+    let mut slot = FORKED_POOL.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((pid, pool)) = *slot {
+        if pid == me {
+            return Ok(Some(pool));
+        }
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .build()
+        .map_err(|e| internal(format!("cannot start the threads of a forked process: {e}")))?;
+    let pool: &'static rayon::ThreadPool = Box::leak(Box::new(pool));
+    *slot = Some((me, pool));
+    Ok(Some(pool))
+}
+
+/// Run `f` on [`default_pool`] (its parallel iterators use that pool's threads).
+pub fn on_default_pool<T: Send>(f: impl FnOnce() -> CoreResult<T> + Send) -> CoreResult<T> {
+    match default_pool()? {
+        Some(p) => p.install(f),
+        None => f(),
+    }
+}
+
+/// `f` on `pool` if there is one (its parallel iterators then use that pool), else here.
+fn within<T: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> T + Send) -> T {
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
+    }
 }
 
 pub fn pool(threads: Option<usize>) -> CoreResult<Option<rayon::ThreadPool>> {
@@ -41,7 +97,9 @@ pub fn run_detached<T: Send>(
     threads: Option<usize>,
     f: impl FnOnce(&Control, Option<&rayon::ThreadPool>) -> CoreResult<T> + Send,
 ) -> PyResult<T> {
-    let pool = pool(threads)?;
+    let own = pool(threads)?;
+    let shared = if own.is_none() { default_pool()? } else { None };
+    let pool: Option<&rayon::ThreadPool> = own.as_ref().or(shared);
     let cancel = AtomicBool::new(false);
     let done = AtomicU64::new(0);
     let progress_ref = &progress;
@@ -51,14 +109,13 @@ pub fn run_detached<T: Send>(
             progress: &done,
         };
         if work <= INLINE_WORK {
-            return Ok(guarded(|| f(&ctl, pool.as_ref())));
+            return Ok(guarded(|| within(pool, || f(&ctl, pool))));
         }
         std::thread::scope(|scope| {
             let (tx, rx) = std::sync::mpsc::channel();
-            let pool_ref = pool.as_ref();
             let ctl_ref = &ctl;
             let handle = scope.spawn(move || {
-                let r = guarded(|| f(ctl_ref, pool_ref));
+                let r = guarded(|| within(pool, || f(ctl_ref, pool)));
                 let _ = tx.send(());
                 r
             });

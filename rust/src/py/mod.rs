@@ -10,6 +10,7 @@ mod sim;
 use pyo3::prelude::*;
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    detach::record_loading_process();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<model::CoreWingModel>()?;
     m.add_class::<model::CoreCrossing>()?;

@@ -4,6 +4,7 @@
 //! an `InternalError`.
 
 use super::convert::{out3, vec1};
+use super::detach::on_default_pool;
 use super::errors::guarded;
 use crate::error::{CoreError, CoreResult};
 use crate::sim::engine::buffer;
@@ -84,7 +85,7 @@ pub fn generate_noise<'py>(
     first_run: u64,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let (mut gens, p) = noise_gens(runs, vec1(&std), hold, seed, first_run)?;
-    let data = py.detach(|| guarded(|| noise_block(&mut gens, n_points, p)))?;
+    let data = py.detach(|| guarded(|| on_default_pool(|| noise_block(&mut gens, n_points, p))))?;
     out3(py, (p, runs, n_points), data)
 }
 
@@ -118,7 +119,7 @@ impl NoiseStream {
     fn take<'py>(&mut self, py: Python<'py>, count: usize) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let p = self.p;
         let gens = &mut self.gens;
-        let data = py.detach(|| guarded(|| noise_block(gens, count, p)))?;
+        let data = py.detach(|| guarded(|| on_default_pool(|| noise_block(gens, count, p))))?;
         self.position += count;
         out3(py, (p, self.gens.len(), count), data)
     }

@@ -21,11 +21,13 @@ from typing import Any
 
 import numpy as np
 
+from .._blas import one_blas_thread
 from .._progress import Stages
 from .._validation import as_int
 from ..errors import InputError
 from ..model import WingModel
 from ..thesis.checks import Verdict, computed_values, verdict_table
+from ._forked import ForkedCall
 from .beyond import V_MAX, compute_beyond, scheduled_flutter
 from .claims import Claim, check_claims
 from .data import DisturbanceModel, ReproductionData, compute_all
@@ -211,7 +213,7 @@ def reproduce(out_dir: str | Path = "wingrs-report", runs: int = 2000, seed: int
     n_workers = as_int(workers, "workers", minimum=1) if workers is not None else (os.cpu_count() or 1)
     stages = Stages("reproduce", 6, progress, log)
     try:
-        with warnings.catch_warnings(record=True) as caught:
+        with one_blas_thread(), warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             r = _compute(runs, seed, disturbance, stages, n_workers)
         doc = thesis_document(r, _stamp("reproduce", seed, runs, timestamp), _versions())
@@ -239,27 +241,45 @@ def _scheduled(model: WingModel, ch5: Any, lqg: Any) -> dict[str, Any]:
     return scheduled_flutter(model, ch5, lqg)
 
 
+def _printed_and_scheduled(cases: Any) -> tuple[list[Verdict], dict[str, Any]]:
+    """The printed numbers' verdicts and the gain-scheduled flutter speeds (they need only the designs).
+
+    The LQG baseline computed here is the one the caller computes too (the same computation, so the same
+    numbers); its warnings are the caller's to report, so they are not recorded here.
+    """
+    from ..thesis.cases import lqg_baseline
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lqg = lqg_baseline(cases.ch5, model=cases.model)
+    return _verdicts(cases.model), _scheduled(cases.model, cases.ch5, lqg)
+
+
 def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Callable[[str], None],
              workers: int) -> Reproduction:
-    """Everything ``reproduce`` shows; the chapters' figures are drawn by a forked process meanwhile.
+    """Everything ``reproduce`` shows, in up to three processes.
 
-    Every part is computed in this thread: the report records the warnings raised while it is computed,
-    and ``warnings.catch_warnings`` (process-wide state) cannot tell a second thread's warnings apart, so
-    a part computed in a thread could lose or gain some (and the report would differ between runs).
+    With more than one worker, a forked process computes the printed numbers and the scheduled flutter
+    speeds (they need only the designs) while this one runs the Monte Carlo energy study, and a second
+    one draws the chapters' figures once that is done. Within each process every part is computed in
+    one thread: the report records the warnings raised while it is computed, and
+    ``warnings.catch_warnings`` (process-wide state) cannot tell a second thread's warnings apart. The
+    forked process's warnings are raised again here (:class:`ForkedCall`), so the report is the same
+    for any number of workers.
     """
     from ..thesis.cases import lqg_baseline, thesis_cases
 
     say("designs")
     cases = thesis_cases()
+    side = ForkedCall(_printed_and_scheduled, cases, fork=workers > 1)
     data = compute_all(runs=runs, seed=seed, disturbance=disturbance, progress=say, cases=cases)
     chapters = thesis_figures(data)
     # The chapters' figures are drawn by one forked worker (matplotlib only) while the rest is computed.
     drawing = Rendering(list(chapters.values()), 1 if workers > 1 else 0)
     lqg = lqg_baseline(data.cases.ch5, model=data.cases.model)
     say("printed numbers")
-    verdicts = _verdicts(cases.model)
     claims = check_claims(data)
-    scheduled = _scheduled(cases.model, cases.ch5, lqg)  # the same LQG baseline, computed once
+    verdicts, scheduled = side.get()
     say("beyond the thesis")
     beyond = compute_beyond(data, lqg, runs=max(50, runs // 8), seed=seed, scheduled=scheduled)
     study = _thesis_study(data, lqg, max(50, runs // 4), seed)
@@ -313,7 +333,7 @@ def model_report(model: WingModel, out_dir: str | Path, designs: Mapping[str, An
     stages = Stages("report", 2, progress, log)
     stages("model and designs")
     try:
-        with warnings.catch_warnings(record=True) as caught:
+        with one_blas_thread(), warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             study = study_model(model, designs, settings)
             unsteady = study_unsteady(model, {k: designs[k] for k in study.designs}, settings,

@@ -212,16 +212,18 @@ def reproduce(out_dir: str | Path = "wingrs-report", runs: int = 2000, seed: int
     out, runs = check_output(out_dir, fmt, runs)
     n_workers = as_int(workers, "workers", minimum=1) if workers is not None else (os.cpu_count() or 1)
     stages = Stages("reproduce", 6, progress, log)
+    r: Reproduction | None = None
     try:
         with one_blas_thread(), warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             r = _compute(runs, seed, disturbance, stages, n_workers)
         doc = thesis_document(r, _stamp("reproduce", seed, runs, timestamp), _versions())
         doc.sections.insert(len(doc.sections) - 1, _warning_section(caught))
-        path, paths = _write(doc, out, fmt, _json(r), dict(zip(r.figures, r.extra.get("early", []), strict=False)),
-                             n_workers)
+        path, paths = _write(doc, out, fmt, _json(r), _drawn(r.extra["drawing"]), n_workers)
         stages("")
     finally:
+        for _, rendering in (r.extra["drawing"] if r is not None else []):
+            rendering.close()
         stages.close()
     _report_warnings(caught)
     return ReproductionReport(out, path, paths, r.verdicts, r.claims, r.data, r.study, doc, {"beyond": r.beyond})
@@ -257,15 +259,15 @@ def _printed_and_scheduled(cases: Any) -> tuple[list[Verdict], dict[str, Any]]:
 
 def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Callable[[str], None],
              workers: int) -> Reproduction:
-    """Everything ``reproduce`` shows, in up to three processes.
+    """Everything ``reproduce`` shows, with figures still being drawn (``r.extra["drawing"]``).
 
     With more than one worker, a forked process computes the printed numbers and the scheduled flutter
-    speeds (they need only the designs) while this one runs the Monte Carlo energy study, and a second
-    one draws the chapters' figures once that is done. Within each process every part is computed in
-    one thread: the report records the warnings raised while it is computed, and
-    ``warnings.catch_warnings`` (process-wide state) cannot tell a second thread's warnings apart. The
-    forked process's warnings are raised again here (:class:`ForkedCall`), so the report is the same
-    for any number of workers.
+    speeds (they need only the designs) while this one runs the Monte Carlo energy study; a second one
+    draws the chapters' figures once that is done, and more draw the others once they are known. Within
+    each process every part is computed in one thread: the report records the warnings raised while it
+    is computed, and ``warnings.catch_warnings`` (process-wide state) cannot tell a second thread's
+    warnings apart. The forked process's warnings are raised again here (:class:`ForkedCall`), so the
+    report is the same for any number of workers.
     """
     from ..thesis.cases import lqg_baseline, thesis_cases
 
@@ -288,9 +290,17 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
     figures = {**chapters, "B.1": tradeoff_figure(beyond.tradeoff, data.cases.ch5.n, minimisers),
                **study_figures(study)}
     say("figures and report")
+    # The other figures start drawing now, in forked workers too, while the document is put together.
+    late = {k: spec for k, spec in figures.items() if k not in chapters}
+    rest = Rendering(list(late.values()), workers if workers > 1 else 0)
     r = Reproduction(data, verdicts, claims, beyond, study, figures, runs, seed)
-    r.extra = {"early": drawing.get()}
+    r.extra = {"drawing": [(list(chapters), drawing), (list(late), rest)]}
     return r
+
+
+def _drawn(drawing: list[tuple[list[str], Rendering]]) -> dict[str, bytes]:
+    """Figure key -> PNG of figures being drawn (waits for them)."""
+    return {k: png for keys, rendering in drawing for k, png in zip(keys, rendering.get(), strict=True)}
 
 
 def model_report(model: WingModel, out_dir: str | Path, designs: Mapping[str, Any], settings: StudySettings,

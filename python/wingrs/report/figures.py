@@ -165,9 +165,14 @@ class Rendering:
 
         self.specs = list(specs)
         self._pool: Any = None
-        self._result: Any = None
+        self._async: Any = None
+        self._pngs: list[bytes] | None = None
         if workers < 1 or not self.specs or "fork" not in mp.get_all_start_methods():
             return
+        # Imported once here, not once in every worker (about 0.6 s each).
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+
         # Largest figures first, so that the workers finish together.
         self._order = sorted(range(len(self.specs)), key=lambda i: -self.specs[i].size[0] * self.specs[i].size[1])
         _SPECS = self.specs
@@ -175,21 +180,38 @@ class Rendering:
             self._pool = mp.get_context("fork").Pool(min(workers, len(self.specs)))
         finally:
             _SPECS = ()
-        self._result = self._pool.map_async(_render_index, self._order, chunksize=1)
+        self._async = self._pool.map_async(_render_index, self._order, chunksize=1)
 
     def get(self) -> list[bytes]:
-        """The PNGs, in the order of the specs."""
+        """The PNGs, in the order of the specs (waits for the workers)."""
+        if self._pngs is None and self._pool is not None:
+            try:
+                self._async.wait()
+            finally:
+                self.close()
+        if self._pngs is None:  # no workers, or they were stopped before they finished
+            self._pngs = [render_png(s) for s in self.specs]
+        return list(self._pngs)
+
+    def close(self) -> None:
+        """Stop the workers; what they have not finished, :meth:`get` draws here."""
         if self._pool is None:
-            return [render_png(s) for s in self.specs]
+            return
+        pool, self._pool = self._pool, None
+        ready = self._async.ready()
         try:
-            pngs = self._result.get()
+            if ready:
+                pngs = self._async.get()  # raises the error of a figure that failed
+                out: list[bytes] = [b""] * len(self.specs)
+                for i, png in zip(self._order, pngs, strict=True):
+                    out[i] = png
+                self._pngs = out
         finally:
-            self._pool.close()
-            self._pool.join()
-        out: list[bytes] = [b""] * len(self.specs)
-        for i, png in zip(self._order, pngs, strict=True):
-            out[i] = png
-        return out
+            if ready:
+                pool.close()
+            else:
+                pool.terminate()
+            pool.join()
 
 
 def render_all(specs: Sequence[FigureSpec], workers: int | None = None) -> list[bytes]:

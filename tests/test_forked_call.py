@@ -76,3 +76,36 @@ def _dies():
 def test_a_process_that_dies_is_reported_with_its_exit_code():
     with pytest.raises(RuntimeError, match=r"_dies ended without a result \(exit code 3\)"):
         ForkedCall(_dies).get()
+
+
+def _slow():
+    import time
+
+    time.sleep(60)
+
+
+@pytest.mark.skipif(not can_fork(), reason="needs fork")
+def test_close_stops_a_computation_still_running():
+    import time
+
+    call = ForkedCall(_slow)
+    proc = call._proc
+    t = time.perf_counter()
+    call.close()
+    assert time.perf_counter() - t < 10 and not proc.is_alive()
+    call.close()  # twice is harmless
+
+
+@pytest.mark.skipif(not can_fork(), reason="needs fork")
+def test_reproduce_leaves_no_process_behind_when_a_part_fails(tmp_path, monkeypatch):
+    import multiprocessing as mp
+
+    import wingrs.report.build as build
+
+    def fail(*args, **kwargs):
+        raise KeyboardInterrupt  # what Ctrl-C raises in the middle of the run
+
+    monkeypatch.setattr(build, "compute_beyond", fail)
+    with pytest.raises(KeyboardInterrupt):
+        build.reproduce(tmp_path / "r", runs=8, progress=False, workers=2)
+    assert mp.active_children() == []

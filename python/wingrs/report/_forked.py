@@ -73,24 +73,38 @@ class ForkedCall:
         child.close()
 
     def get(self) -> Any:
-        """The value (an exception raised by ``fn`` is raised here); ``fn``'s warnings are raised here too."""
+        """The value (an exception raised by ``fn`` is raised here); ``fn``'s warnings are raised here too.
+
+        Call it once.
+        """
         if self._proc is None:
             return self._fn(*self._args)
+        proc, self._proc = self._proc, None
+        name = getattr(self._fn, "__name__", repr(self._fn))
         try:
-            try:
-                status, value, record = self._conn.recv()
-            except EOFError:
-                self._proc.join(5.0)
-                raise RuntimeError(f"the forked computation of {getattr(self._fn, '__name__', self._fn)} ended "
-                                   f"without a result (exit code {self._proc.exitcode})") from None
+            status, value, record = self._conn.recv()
+        except EOFError:
+            proc.join(5.0)
+            raise RuntimeError(f"the forked computation of {name} ended without a result "
+                               f"(exit code {proc.exitcode})") from None
         finally:
             self._conn.close()
-            self._proc.join(5.0)
-            if self._proc.is_alive():
-                self._proc.terminate()
-                self._proc.join()
+            proc.join(5.0)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join()
         for message, category, filename, lineno in record:
             warnings.warn_explicit(message, category, filename, lineno)
         if status == "error":
             raise value
         return value
+
+    def close(self) -> None:
+        """Stop the forked process if :meth:`get` was not called (its result and warnings are then lost)."""
+        if self._proc is None:
+            return
+        proc, self._proc = self._proc, None
+        self._conn.close()
+        if proc.is_alive():
+            proc.terminate()
+        proc.join()

@@ -274,25 +274,32 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
     say("designs")
     cases = thesis_cases()
     side = ForkedCall(_printed_and_scheduled, cases, fork=workers > 1)
-    data = compute_all(runs=runs, seed=seed, disturbance=disturbance, progress=say, cases=cases)
-    chapters = thesis_figures(data)
-    # The chapters' figures are drawn by one forked worker (matplotlib only) while the rest is computed.
-    drawing = Rendering(list(chapters.values()), 1 if workers > 1 else 0)
-    lqg = lqg_baseline(data.cases.ch5, model=data.cases.model)
-    say("printed numbers")
-    claims = check_claims(data)
-    verdicts, scheduled = side.get()
-    say("beyond the thesis")
-    beyond = compute_beyond(data, lqg, runs=max(50, runs // 8), seed=seed, scheduled=scheduled)
-    study = _thesis_study(data, lqg, max(50, runs // 4), seed)
-    J = data.cases.ch5.J
-    minimisers = [float(x) for x in getattr(J, "minimisers", [])]
-    figures = {**chapters, "B.1": tradeoff_figure(beyond.tradeoff, data.cases.ch5.n, minimisers),
-               **study_figures(study)}
-    say("figures and report")
-    # The other figures start drawing now, in forked workers too, while the document is put together.
-    late = {k: spec for k, spec in figures.items() if k not in chapters}
-    rest = Rendering(list(late.values()), workers if workers > 1 else 0)
+    drawing: Rendering | None = None
+    try:
+        data = compute_all(runs=runs, seed=seed, disturbance=disturbance, progress=say, cases=cases)
+        chapters = thesis_figures(data)
+        # The chapters' figures are drawn by one forked worker (matplotlib only) while the rest is computed.
+        drawing = Rendering(list(chapters.values()), 1 if workers > 1 else 0)
+        lqg = lqg_baseline(data.cases.ch5, model=data.cases.model)
+        say("printed numbers")
+        claims = check_claims(data)
+        verdicts, scheduled = side.get()
+        say("beyond the thesis")
+        beyond = compute_beyond(data, lqg, runs=max(50, runs // 8), seed=seed, scheduled=scheduled)
+        study = _thesis_study(data, lqg, max(50, runs // 4), seed)
+        J = data.cases.ch5.J
+        minimisers = [float(x) for x in getattr(J, "minimisers", [])]
+        figures = {**chapters, "B.1": tradeoff_figure(beyond.tradeoff, data.cases.ch5.n, minimisers),
+                   **study_figures(study)}
+        say("figures and report")
+        # The other figures start drawing now, in forked workers too, while the document is put together.
+        late = {k: spec for k, spec in figures.items() if k not in chapters}
+        rest = Rendering(list(late.values()), workers if workers > 1 else 0)
+    except BaseException:  # an error or Ctrl-C: no process is left behind
+        side.close()
+        if drawing is not None:
+            drawing.close()
+        raise
     r = Reproduction(data, verdicts, claims, beyond, study, figures, runs, seed)
     r.extra = {"drawing": [(list(chapters), drawing), (list(late), rest)]}
     return r

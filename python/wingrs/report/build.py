@@ -262,8 +262,8 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
     """Everything ``reproduce`` shows, with figures still being drawn (``r.extra["drawing"]``).
 
     With more than one worker, a forked process computes the printed numbers and the scheduled flutter
-    speeds (they need only the designs) while this one runs the Monte Carlo energy study; a second one
-    draws the chapters' figures once that is done, and more draw the others once they are known. Within
+    speeds (they need only the designs) while this one runs the Monte Carlo energy study; forked workers
+    draw the chapters' figures once that is done, and the others as soon as they are known. Within
     each process every part is computed in one thread: the report records the warnings raised while it
     is computed, and ``warnings.catch_warnings`` (process-wide state) cannot tell a second thread's
     warnings apart. The forked process's warnings are raised again here (:class:`ForkedCall`), so the
@@ -275,33 +275,36 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
     cases = thesis_cases()
     side = ForkedCall(_printed_and_scheduled, cases, fork=workers > 1)
     drawing: Rendering | None = None
+    rest: Rendering | None = None
     try:
         data = compute_all(runs=runs, seed=seed, disturbance=disturbance, progress=say, cases=cases)
         chapters = thesis_figures(data)
-        # The chapters' figures are drawn by one forked worker (matplotlib only) while the rest is computed.
-        drawing = Rendering(list(chapters.values()), 1 if workers > 1 else 0)
+        # The chapters' figures are drawn by forked workers (matplotlib only) while the rest is computed.
+        drawing = Rendering(list(chapters.values()), workers if workers > 1 else 0)
         lqg = lqg_baseline(data.cases.ch5, model=data.cases.model)
-        say("printed numbers")
+        say("printed numbers")  # the verdicts are the forked process's
         claims = check_claims(data)
-        verdicts, scheduled = side.get()
         say("beyond the thesis")
-        beyond = compute_beyond(data, lqg, runs=max(50, runs // 8), seed=seed, scheduled=scheduled)
         study = _thesis_study(data, lqg, max(50, runs // 4), seed)
+        studied = study_figures(study)
+        # The study's figures start drawing now, in forked workers too, while the rest is computed.
+        rest = Rendering(list(studied.values()), workers if workers > 1 else 0)
+        verdicts, scheduled = side.get()
+        beyond = compute_beyond(data, lqg, runs=max(50, runs // 8), seed=seed, scheduled=scheduled)
         J = data.cases.ch5.J
         minimisers = [float(x) for x in getattr(J, "minimisers", [])]
-        figures = {**chapters, "B.1": tradeoff_figure(beyond.tradeoff, data.cases.ch5.n, minimisers),
-                   **study_figures(study)}
+        last = {"B.1": tradeoff_figure(beyond.tradeoff, data.cases.ch5.n, minimisers)}
         say("figures and report")
-        # The other figures start drawing now, in forked workers too, while the document is put together.
-        late = {k: spec for k, spec in figures.items() if k not in chapters}
-        rest = Rendering(list(late.values()), workers if workers > 1 else 0)
+        final = Rendering(list(last.values()), 1 if workers > 1 else 0)  # drawn while the document is built
     except BaseException:  # an error or Ctrl-C: no process is left behind
         side.close()
-        if drawing is not None:
-            drawing.close()
+        for rendering in (drawing, rest):
+            if rendering is not None:
+                rendering.close()
         raise
+    figures = {**chapters, **last, **studied}
     r = Reproduction(data, verdicts, claims, beyond, study, figures, runs, seed)
-    r.extra = {"drawing": [(list(chapters), drawing), (list(late), rest)]}
+    r.extra = {"drawing": [(list(chapters), drawing), (list(studied), rest), (list(last), final)]}
     return r
 
 

@@ -103,8 +103,8 @@ class NoiseStream:
 
 # One batch, checked by wingrs.simulate._spec: matrices row-major float64; steps are
 # (input, amplitude, first step, only in run or None); inputs (p, T) or (p, runs, T);
-# initial_state (n,) or (n, runs); summary (energy outputs, stats outputs, rule, trace every
-# steps) or trajectory (outputs, decimate).
+# initial_state (n,) or (n, runs); summary (energy outputs, the energy group of each, number of
+# groups, stats outputs, rule, trace every steps) or trajectory (outputs, decimate).
 @final
 class EngineSpec:
     def __new__(
@@ -127,7 +127,8 @@ class EngineSpec:
         initial_state: _F64 | None,
         divergence_bound: float | None,
         threads: int | None,
-        summary: tuple[Sequence[int], Sequence[int], Literal["trapezoid", "rectangle"], int] | None = None,
+        summary: tuple[Sequence[int], Sequence[int], int, Sequence[int], Literal["trapezoid", "rectangle"], int]
+        | None = None,
         trajectory: tuple[Sequence[int], int] | None = None,
     ) -> EngineSpec: ...
     @property

@@ -125,8 +125,10 @@ def _energy(cases: ThesisCases, runs: int, seed: int, dm: DisturbanceModel) -> E
     inner: dict[str, SummaryResult] = {}
     for label, d in designs.items():
         cl = d.closed_loop(0.0, reduced=_REDUCED)
-        results[label] = monte_carlo(cl, dm, runs, seed, energy=cl.u_labels, stats=cl.y_labels)
-        inner[label] = monte_carlo(cl, dm, runs, seed, energy=["inner_index[0]", "inner_index[1]"])
+        # one batch: E_u, and equation 4.10's index from the same runs
+        both = monte_carlo(cl, dm, runs, seed, energy=cl.u_labels, stats=cl.y_labels,
+                           groups={"inner": ["inner_index[0]", "inner_index[1]"]})
+        results[label], inner[label] = both, both.group("inner")
     na = cases.na.closed_loop(0.0, reduced=_REDUCED)
     results["Nyquist array"] = monte_carlo(na, dm, runs, seed, energy=na.u_labels, stats=na.y_labels)
     return EnergyStudy(results, inner, runs, seed, dm)

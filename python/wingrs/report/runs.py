@@ -8,7 +8,7 @@ May import: ``wingrs.simulate``, ``wingrs.closedloop`` and ``wingrs.lti``.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from ..closedloop import ClosedLoop
@@ -75,7 +75,8 @@ def steps(system: ClosedLoop | StateSpace, inputs: Sequence[str], t_end: float, 
 
 
 def monte_carlo(cl: ClosedLoop, dm: DisturbanceModel, runs: int, seed: int, energy: Sequence[str],
-                stats: Sequence[str] | None = None, trace: bool = True) -> SummaryResult:
+                stats: Sequence[str] | None = None, trace: bool = True,
+                groups: Mapping[str, Sequence[str]] | None = None) -> SummaryResult:
     """Runs of ``cl`` under the random disturbance, keeping energies, RMS and peaks.
 
     Parameters
@@ -92,7 +93,10 @@ def monte_carlo(cl: ClosedLoop, dm: DisturbanceModel, runs: int, seed: int, ener
         Outputs whose RMS and peak are kept (default: the energy outputs).
     trace : bool, optional
         Keep the cumulative energy every ``dm.every`` steps.
+    groups : mapping of str to sequence of str, optional
+        Further energies of other outputs from the same runs (``result.group(name)``).
     """
     return simulate_summary(cl, t_end=dm.t_end, dt=dm.dt, runs=runs, noise=dm.noise(cl.delta_labels), seed=seed,
                             energy=list(energy), stats=None if stats is None else list(stats),
-                            energy_interval=dm.every * dm.dt if trace else None)
+                            energy_interval=dm.every * dm.dt if trace else None,
+                            energy_groups=None if groups is None else {k: list(v) for k, v in groups.items()})

@@ -177,10 +177,14 @@ class Drive:
 
 
 def engine_spec(ss: StateSpace, g: Grid, runs: int, drive: Drive, *, seed: int, first_run: int, method: str,
-                bound: float | None, threads: int | None, summary: tuple[list[int], list[int], str, int] | None = None,
+                bound: float | None, threads: int | None,
+                summary: tuple[list[list[int]], list[int], str, int] | None = None,
                 trajectory: tuple[list[int], int] | None = None,
                 extra: tuple[np.ndarray, np.ndarray] | None = None) -> _core.EngineSpec:
-    """The one value that crosses into the engine. ``extra`` appends output rows ``[C_e, D_e]``."""
+    """The one value that crosses into the engine. ``extra`` appends output rows ``[C_e, D_e]``.
+
+    ``summary`` is (energy groups, each a list of outputs; stats outputs; rule; trace every steps).
+    """
     C, D = ss.C, ss.D
     if extra is not None:
         C, D = np.vstack([C, extra[0]]), np.vstack([D, extra[1]])
@@ -190,6 +194,7 @@ def engine_spec(ss: StateSpace, g: Grid, runs: int, drive: Drive, *, seed: int, 
         method=cast(Literal["rk4", "zoh"], method), steps=drive.steps,
         inputs=drive.array, noise_std=drive.noise_std, hold_steps=drive.hold, initial_state=drive.x0,
         divergence_bound=bound, threads=threads,
-        summary=None if summary is None else (summary[0], summary[1],
-                                              cast(Literal["trapezoid", "rectangle"], summary[2]), summary[3]),
+        summary=None if summary is None else (
+            [c for group in summary[0] for c in group], [k for k, group in enumerate(summary[0]) for _ in group],
+            len(summary[0]), summary[1], cast(Literal["trapezoid", "rectangle"], summary[2]), summary[3]),
         trajectory=trajectory)

@@ -13,7 +13,7 @@ May import: numpy, ``wingrs._core``, ``wingrs.errors``, ``wingrs._validation``,
 from __future__ import annotations
 
 import warnings
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from typing import Any, Literal, cast
 
 import numpy as np
@@ -241,7 +241,8 @@ def simulate_summary(sys: Any, timepts: Any = None, inputs: Any = None, initial_
                      first_run: int = 0, method: str = "rk4", energy: Any = None, stats: Any = None,
                      rule: str = "trapezoid", energy_interval: float | None = None, unstable: str = "warn",
                      divergence_bound: float | None = None, threads: int | None = None, progress: Any = None,
-                     max_memory: int | None = None, **kwargs: Any) -> SummaryResult:
+                     max_memory: int | None = None, energy_groups: Mapping[str, Any] | None = None,
+                     **kwargs: Any) -> SummaryResult:
     """Simulate a batch of runs keeping only per-run summaries.
 
     Memory is proportional to the number of runs, not to runs x steps. The time
@@ -294,6 +295,10 @@ def simulate_summary(sys: Any, timepts: Any = None, inputs: Any = None, initial_
     max_memory : int, optional
         Refuse (before allocating) more than this many bytes (default: ``WINGRS_MAX_MEMORY``, else half
         the available memory, at most 8 GiB); split larger batches with ``first_run``.
+    energy_groups : mapping of str to outputs, optional
+        Further energies of other outputs from the same runs (name -> outputs, as ``energy``): each is
+        what a batch with ``energy`` set to its outputs gives, bit for bit, without simulating again
+        (``result.group(name)``).
     **kwargs
         Unknown keywords raise ``TypeError``.
 
@@ -306,9 +311,11 @@ def simulate_summary(sys: Any, timepts: Any = None, inputs: Any = None, initial_
     rule = _spec.choice(rule, "rule", RULES)
     e = _spec.select(ss.outputs, energy, "energy", "output")
     s = e if stats is None else _spec.select(ss.outputs, stats, "stats", "output")
+    groups = _groups(ss, energy_groups)
     every = _trace_every(energy_interval, g)
     n_trace = g.n_steps // every + 1 if every else 0
-    mem.check(8 * runs * (4 + 2 * len(s) + ss.nstates + n_trace) + 8 * n_trace,
+    ng = 1 + len(groups)
+    mem.check(8 * runs * (3 + ng + 2 * len(s) + ss.nstates + ng * n_trace) + 8 * n_trace,
               f"the summaries of {runs} runs ({n_trace} energy-trace points each)",
               "or split the batch into calls with first_run (the results are the same)"
               + (" or take a longer energy_interval" if n_trace else ""))
@@ -316,13 +323,33 @@ def simulate_summary(sys: Any, timepts: Any = None, inputs: Any = None, initial_
     dr = drive(ss, g, runs, mem, steps, inputs, noise, initial_state)
     spec = _drive.engine_spec(ss, g, runs, dr, seed=_spec.seed(seed), first_run=_spec.first_run(first_run, runs),
                              method=method, bound=_spec.divergence_bound(divergence_bound),
-                             threads=_spec.threads(threads), summary=(e, s, rule, every))
+                             threads=_spec.threads(threads), summary=([e, *groups.values()], s, rule, every))
     an, stab = analyse(spec, method, g.dt, unstable)
     energy_, rms, peak, final, div, status, trace = run_with_progress(_core.run_summary, spec, an, progress)
     warn_flagged(status, div)
-    return SummaryResult(energy_, rms, peak, final, div, status, [ss.outputs[i] for i in e],
-                         [ss.outputs[i] for i in s], g.t_end, rule, g.times(every) if every else np.zeros(0),
-                         trace, stab)
+    t_trace = g.times(every) if every else np.zeros(0)
+    named = {name: (np.ascontiguousarray(energy_[:, k]), np.ascontiguousarray(trace[:, k]),
+                    [ss.outputs[i] for i in idx]) for k, (name, idx) in enumerate(groups.items(), start=1)}
+    return SummaryResult(np.ascontiguousarray(energy_[:, 0]), rms, peak, final, div, status,
+                         [ss.outputs[i] for i in e], [ss.outputs[i] for i in s], g.t_end, rule, t_trace,
+                         np.ascontiguousarray(trace[:, 0]), stab, named)
+
+
+def _groups(ss: StateSpace, energy_groups: Mapping[str, Any] | None) -> dict[str, list[int]]:
+    """The further energy groups: name -> output indices (each named group has at least one output)."""
+    if energy_groups is None:
+        return {}
+    if not isinstance(energy_groups, Mapping):
+        raise InputError(f"`energy_groups` must be a mapping of names to outputs; got {type(energy_groups).__name__}")
+    out: dict[str, list[int]] = {}
+    for name, outputs in energy_groups.items():
+        if not isinstance(name, str) or not name:
+            raise InputError(f"`energy_groups` names must be non-empty strings; got {name!r}")
+        idx = _spec.select(ss.outputs, outputs, f"energy_groups[{name!r}]", "output")
+        if not idx:
+            raise InputError(f"`energy_groups[{name!r}]` names no output")
+        out[name] = idx
+    return out
 
 
 def step_map(sys: Any, dt: float, method: str = "rk4") -> tuple[np.ndarray, np.ndarray]:

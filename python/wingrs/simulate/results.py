@@ -17,7 +17,7 @@ import math
 import numbers
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -476,6 +476,9 @@ class SummaryResult(_Runs):
         Cumulative energy ``E(t)`` at ``energy_time``.
     stability : Stability
         What the engine knew about the system before the batch.
+    energy_groups : dict
+        The further energies asked for with ``energy_groups=``: name -> (energy (runs,), energy trace
+        (runs, K), output labels); :meth:`group` gives one as a result of its own.
     """
 
     def __eq__(self, other: object) -> bool:
@@ -499,6 +502,25 @@ class SummaryResult(_Runs):
     energy_time: np.ndarray = field(default_factory=lambda: np.zeros(0))
     energy_trace: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     stability: Stability | None = None
+    energy_groups: dict[str, tuple[np.ndarray, np.ndarray, list[str]]] = field(default_factory=dict)
+
+    def group(self, name: str) -> SummaryResult:
+        """The result with the energy of group ``name`` as its energy (the same runs, RMS and peaks).
+
+        Parameters
+        ----------
+        name : str
+            A name given in ``energy_groups``.
+
+        Returns
+        -------
+        SummaryResult
+            Equal to the result of the same batch with ``energy`` set to the group's outputs.
+        """
+        if name not in self.energy_groups:
+            raise InputError(f"no energy group named {name!r}; available: {sorted(self.energy_groups)}")
+        energy, trace, labels = self.energy_groups[name]
+        return replace(self, energy=energy, energy_trace=trace, energy_labels=list(labels), energy_groups={})
 
     def energy_band(self, level: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Mean cumulative energy over the runs that were not flagged, with a confidence band.

@@ -32,14 +32,17 @@ use pyo3::prelude::*;
 use rayon::prelude::*;
 
 type Pair<'py, A, B> = (Bound<'py, A>, Bound<'py, B>);
+/// Summary-mode arguments from Python: (energy outputs, the energy group of each, number of
+/// groups, statistics outputs, energy rule, trace every steps).
+type SummaryArgs = (Vec<usize>, Vec<usize>, usize, Vec<usize>, String, usize);
 type SummaryArrays<'py> = (
-    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<u8>>,
-    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray3<f64>>,
 );
 type TrajectoryArrays<'py> = (
     Bound<'py, PyArray3<f64>>,
@@ -128,7 +131,7 @@ impl EngineSpec {
         initial_state: Option<Bound<'_, PyArrayDyn<f64>>>,
         divergence_bound: Option<f64>,
         threads: Option<usize>,
-        summary: Option<(Vec<usize>, Vec<usize>, String, usize)>,
+        summary: Option<SummaryArgs>,
         trajectory: Option<(Vec<usize>, usize)>,
     ) -> PyResult<Self> {
         let (n, _, a) = mat(&a);
@@ -155,8 +158,10 @@ impl EngineSpec {
             Some(arr) => X0::PerRun(keep_array(arr, &[2], "initial_state")?),
         };
         let output = match (summary, trajectory) {
-            (Some((energy, stats, rule, trace_every)), None) => Output::Summary {
+            (Some((energy, groups, n_groups, stats, rule, trace_every)), None) => Output::Summary {
                 energy,
+                groups,
+                n_groups,
                 stats,
                 rule: match rule.as_str() {
                     "trapezoid" => EnergyRule::Trapezoid,
@@ -359,7 +364,8 @@ fn run_batch<T: Send>(
     })
 }
 
-/// Summary-mode batch: (energy, rms, peak, final_state, diverged_at, status, energy_trace).
+/// Summary-mode batch: (energy (runs, groups), rms, peak, final_state, diverged_at, status,
+/// energy_trace (runs, groups, n_trace)).
 #[pyfunction]
 #[pyo3(signature = (spec, analysis, progress=None))]
 pub fn run_summary<'py>(
@@ -370,13 +376,13 @@ pub fn run_summary<'py>(
 ) -> PyResult<SummaryArrays<'py>> {
     let s = run_batch(py, spec, analysis, progress, engine_summary)?;
     Ok((
-        out1(py, s.energy),
+        out2(py, s.runs, s.n_groups, s.energy)?,
         out2(py, s.runs, s.n_stats, s.rms)?,
         out2(py, s.runs, s.n_stats, s.peak)?,
         out2(py, s.runs, s.n, s.final_state)?,
         out1(py, s.diverged_at),
         out1(py, s.status),
-        out2(py, s.runs, s.n_trace, s.energy_trace)?,
+        out3(py, (s.runs, s.n_groups, s.n_trace), s.energy_trace)?,
     ))
 }
 

@@ -28,6 +28,9 @@ pub struct Summary {
     pub runs: usize,
     pub n_stats: usize,
     pub n: usize,
+    /// energy sums per run
+    pub n_groups: usize,
+    /// runs x n_groups
     pub energy: Vec<f64>,
     /// runs x n_stats
     pub rms: Vec<f64>,
@@ -38,7 +41,7 @@ pub struct Summary {
     /// Time at which a run was stopped; +inf for runs that were not.
     pub diverged_at: Vec<f64>,
     pub status: Vec<u8>,
-    /// Cumulative energy at every `trace_every`-th sample: runs x n_trace.
+    /// Cumulative energy at every `trace_every`-th sample: runs x n_groups x n_trace.
     pub n_trace: usize,
     pub energy_trace: Vec<f64>,
 }
@@ -166,6 +169,8 @@ pub fn run_summary(
     batch.check()?;
     let Output::Summary {
         energy,
+        groups,
+        n_groups,
         stats,
         rule,
         trace_every,
@@ -189,24 +194,26 @@ pub fn run_summary(
         .map_or(0, |q| q + 1);
     // at least one slot per run in every buffer, so the chunk zip below covers every run
     let (nsw, nw, ntw) = (ns.max(1), n.max(1), n_trace.max(1));
+    let ng = *n_groups;
     let mut out = Summary {
         runs: r,
         n_stats: ns,
         n,
-        energy: buffer(r, 0.0, "the energies")?,
+        n_groups: ng,
+        energy: buffer(r * ng, 0.0, "the energies")?,
         rms: buffer(r * nsw, 0.0, "the RMS values")?,
         peak: buffer(r * nsw, 0.0, "the peaks")?,
         final_state: buffer(r * nw, 0.0, "the final states")?,
         diverged_at: buffer(r, f64::INFINITY, "the stop times")?,
         status: buffer(r, 0u8, "the run status")?,
         n_trace,
-        energy_trace: buffer(r * ntw, 0.0, "the energy trace")?,
+        energy_trace: buffer(r * ng * ntw, 0.0, "the energy trace")?,
     };
     let g = ctx.groups;
     let res: CoreResult<()> = in_pool(pool, || {
         out.energy
-            .par_chunks_mut(g * LANES)
-            .zip(out.energy_trace.par_chunks_mut(g * LANES * ntw))
+            .par_chunks_mut(g * LANES * ng)
+            .zip(out.energy_trace.par_chunks_mut(g * LANES * ng * ntw))
             .zip(out.rms.par_chunks_mut(g * LANES * nsw))
             .zip(out.peak.par_chunks_mut(g * LANES * nsw))
             .zip(out.final_state.par_chunks_mut(g * LANES * nw))
@@ -218,17 +225,17 @@ pub fn run_summary(
                 let mut sinks = Vec::with_capacity(g);
                 let mut lanes = Vec::with_capacity(g);
                 for ((((e, tr), rms), pk), gi) in e
-                    .chunks_mut(LANES)
-                    .zip(tr.chunks_mut(LANES * ntw))
+                    .chunks_mut(LANES * ng)
+                    .zip(tr.chunks_mut(LANES * ng * ntw))
                     .zip(rms.chunks_mut(LANES * nsw))
                     .zip(pk.chunks_mut(LANES * nsw))
                     .zip(0..)
                 {
-                    lanes.push((ci * g + gi) * LANES..(ci * g + gi) * LANES + e.len());
+                    lanes.push((ci * g + gi) * LANES..(ci * g + gi) * LANES + e.len() / ng);
                     sinks.push(SummarySink::new(
                         batch.spec.dt,
                         batch.spec.n_steps,
-                        &energy_idx,
+                        (&energy_idx, groups, ng),
                         &stat_idx,
                         *rule,
                         *trace_every,
@@ -263,7 +270,7 @@ pub fn run_summary(
             })
     });
     res?;
-    out.energy_trace.truncate(r * n_trace);
+    out.energy_trace.truncate(r * ng * n_trace);
     out.rms.truncate(r * ns);
     out.peak.truncate(r * ns);
     out.final_state.truncate(r * n);

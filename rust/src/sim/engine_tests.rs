@@ -41,6 +41,8 @@ fn spec(runs: usize, n_steps: usize) -> BatchSpec {
 fn summary(energy: &[usize], stats: &[usize], rule: EnergyRule, trace_every: usize) -> Output {
     Output::Summary {
         energy: energy.to_vec(),
+        groups: vec![0; energy.len()],
+        n_groups: 1,
         stats: stats.to_vec(),
         rule,
         trace_every,
@@ -579,4 +581,80 @@ fn batch_traj<'a>(sys: &'a System, inputs: &Inputs<'a>) -> Batch<'a> {
             decimate: 3,
         },
     }
+}
+
+#[test]
+fn energy_groups_equal_batches_of_each_group_alone() {
+    // Three sums from one batch: {x}, {x, w} and {w} (a channel may be in several); each must be
+    // bit for bit the energy, and trace, of a batch that has that group alone.
+    let sys = oscillator();
+    let inputs = Inputs {
+        noise: Some(NoiseSpec {
+            std: vec![1.0],
+            hold: 3,
+        }),
+        ..Default::default()
+    };
+    let batch = |output: Output| Batch {
+        sys: &sys,
+        inputs: inputs.clone(),
+        x0: InitialState::Zero,
+        spec: spec(21, 400),
+        output,
+    };
+    let alone: [&[usize]; 3] = [&[0], &[0, 1], &[1]];
+    for rule in [EnergyRule::Trapezoid, EnergyRule::Rectangle] {
+        let grouped = Output::Summary {
+            energy: vec![0, 0, 1, 1],
+            groups: vec![0, 1, 1, 2],
+            n_groups: 3,
+            stats: vec![0],
+            rule,
+            trace_every: 50,
+        };
+        let run = Run::new();
+        let all = run.summary(&batch(grouped)).unwrap();
+        assert_eq!((all.n_groups, all.n_trace), (3, 9));
+        assert_eq!(all.energy.len(), 21 * 3);
+        assert_eq!(all.energy_trace.len(), 21 * 3 * 9);
+        for (g, channels) in alone.iter().enumerate() {
+            let one = run
+                .summary(&batch(summary(channels, &[0], rule, 50)))
+                .unwrap();
+            for r in 0..21 {
+                assert_eq!(all.energy[r * 3 + g].to_bits(), one.energy[r].to_bits());
+                for t in 0..9 {
+                    assert_eq!(
+                        all.energy_trace[(r * 3 + g) * 9 + t].to_bits(),
+                        one.energy_trace[r * 9 + t].to_bits()
+                    );
+                }
+            }
+            assert_eq!(all.rms, one.rms);
+            assert_eq!(all.final_state, one.final_state);
+        }
+    }
+}
+
+#[test]
+fn energy_groups_out_of_range_are_refused() {
+    let sys = oscillator();
+    let b = Batch {
+        sys: &sys,
+        inputs: unit_step(),
+        x0: InitialState::Zero,
+        spec: spec(2, 10),
+        output: Output::Summary {
+            energy: vec![0, 1],
+            groups: vec![0, 2],
+            n_groups: 2,
+            stats: vec![0],
+            rule: EnergyRule::Trapezoid,
+            trace_every: 0,
+        },
+    };
+    assert!(matches!(
+        Run::new().summary(&b),
+        Err(CoreError::Internal { .. })
+    ));
 }

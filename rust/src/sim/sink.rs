@@ -1,7 +1,8 @@
 //! What a group of runs keeps: per-run summaries (energy, RMS, peak, an energy
 //! trace) or sampled trajectories.
 //!
-//! Energy of channels `E`: `int sum_{c in E} z_c(t)^2 dt` over `[0, N dt]` by
+//! Energy of channels `E`: `int sum_{c in E} z_c(t)^2 dt` over `[0, N dt]` (one such sum
+//! per energy group, each over its own channels, from the same samples) by
 //! * `Trapezoid` (default): step-consistent trapezoid, on each step
 //!   `dt/2 (|C x_k + D w_k|^2 + |C x_{k+1} + D w_k|^2)` (both ends with the
 //!   input held on that step), second order for the state part;
@@ -35,9 +36,16 @@ pub struct SummarySink<'s> {
     pub n_steps: usize,
     /// positions of the energy and statistics channels among the observed ones
     pub energy_idx: &'s [usize],
+    /// the energy group of each energy channel (`n_groups` sums)
+    pub group_of: &'s [usize],
+    pub n_groups: usize,
     pub stat_idx: &'s [usize],
     pub rule: EnergyRule,
-    pub energy: Lane,
+    /// energy per group
+    pub energy: Vec<Lane>,
+    /// this sample's squares per group, at the end of the step before and at the start of this one
+    em: Vec<Lane>,
+    ep: Vec<Lane>,
     pub sumsq: Vec<Lane>,
     pub peak: Vec<Lane>,
     /// Samples accumulated per lane (a stopped run stops counting).
@@ -46,7 +54,9 @@ pub struct SummarySink<'s> {
     /// Record the cumulative energy every `trace_every` samples (0: never).
     pub trace_every: usize,
     pub n_trace: usize,
+    /// lanes x groups x n_trace
     pub out_trace: &'s mut [f64],
+    /// lanes x groups
     pub out_energy: &'s mut [f64],
     pub out_rms: &'s mut [f64],
     pub out_peak: &'s mut [f64],
@@ -57,7 +67,7 @@ impl<'s> SummarySink<'s> {
     pub fn new(
         dt: f64,
         n_steps: usize,
-        energy_idx: &'s [usize],
+        (energy_idx, group_of, n_groups): (&'s [usize], &'s [usize], usize),
         stat_idx: &'s [usize],
         rule: EnergyRule,
         trace_every: usize,
@@ -69,9 +79,13 @@ impl<'s> SummarySink<'s> {
             dt,
             n_steps,
             energy_idx,
+            group_of,
+            n_groups,
             stat_idx,
             rule,
-            energy: [0.0; LANES],
+            energy: vec![[0.0; LANES]; n_groups],
+            em: vec![[0.0; LANES]; n_groups],
+            ep: vec![[0.0; LANES]; n_groups],
             sumsq: vec![[0.0; LANES]; stat_idx.len()],
             peak: vec![[0.0; LANES]; stat_idx.len()],
             samples: [0.0; LANES],
@@ -82,6 +96,80 @@ impl<'s> SummarySink<'s> {
             out_energy,
             out_rms,
             out_peak,
+        }
+    }
+}
+
+impl SummarySink<'_> {
+    /// The energy of a single group (the sums in the order of the channels).
+    #[inline(always)]
+    fn energy_one(&mut self, k: usize, y: &[Lane], dw: &[Lane], wt: &Lane, c_minus: f64, c_plus: f64) {
+        let mut em: Lane = [0.0; LANES];
+        let mut ep: Lane = [0.0; LANES];
+        for (&e, prev) in self.energy_idx.iter().zip(self.prev_dw.iter_mut()) {
+            let (ye, de) = (&y[e], &dw[e]);
+            for l in 0..LANES {
+                let zp = ye[l] + de[l];
+                let zm = ye[l] + prev[l];
+                em[l] += zm * zm;
+                ep[l] += zp * zp;
+                prev[l] = de[l];
+            }
+        }
+        let energy = &mut self.energy[0];
+        for l in 0..LANES {
+            energy[l] += wt[l] * c_minus * em[l];
+        }
+        if self.trace_every > 0 && k.is_multiple_of(self.trace_every) {
+            // E(t_k): the integral up to this sample.
+            let t = k / self.trace_every;
+            for (l, e) in energy.iter().enumerate().take(self.out_energy.len()) {
+                self.out_trace[l * self.n_trace + t] = *e;
+            }
+        }
+        for l in 0..LANES {
+            energy[l] += wt[l] * c_plus * ep[l];
+        }
+    }
+
+    /// The energies of several groups: each group's sums in the order of its channels, so each
+    /// equals the energy of a batch that has that group alone.
+    #[inline(always)]
+    fn energy_groups(&mut self, k: usize, y: &[Lane], dw: &[Lane], wt: &Lane, c_minus: f64, c_plus: f64) {
+        let ng = self.n_groups;
+        for (m, p) in self.em.iter_mut().zip(self.ep.iter_mut()) {
+            *m = [0.0; LANES];
+            *p = [0.0; LANES];
+        }
+        for ((&e, &g), prev) in self.energy_idx.iter().zip(self.group_of).zip(self.prev_dw.iter_mut()) {
+            let (ye, de) = (&y[e], &dw[e]);
+            let (em, ep) = (&mut self.em[g], &mut self.ep[g]);
+            for l in 0..LANES {
+                let zp = ye[l] + de[l];
+                let zm = ye[l] + prev[l];
+                em[l] += zm * zm;
+                ep[l] += zp * zp;
+                prev[l] = de[l];
+            }
+        }
+        for (energy, em) in self.energy.iter_mut().zip(&self.em) {
+            for l in 0..LANES {
+                energy[l] += wt[l] * c_minus * em[l];
+            }
+        }
+        if self.trace_every > 0 && k.is_multiple_of(self.trace_every) {
+            let t = k / self.trace_every;
+            let lanes = self.out_energy.len() / ng;
+            for l in 0..lanes {
+                for (g, energy) in self.energy.iter().enumerate() {
+                    self.out_trace[(l * ng + g) * self.n_trace + t] = energy[l];
+                }
+            }
+        }
+        for (energy, ep) in self.energy.iter_mut().zip(&self.ep) {
+            for l in 0..LANES {
+                energy[l] += wt[l] * c_plus * ep[l];
+            }
         }
     }
 }
@@ -99,30 +187,10 @@ impl Sink for SummarySink<'_> {
             EnergyRule::Rectangle => (0.0, if last { 0.0 } else { self.dt }),
         };
         // Step k - 1 ends here (minus part), step k starts (plus part).
-        let mut em: Lane = [0.0; LANES];
-        let mut ep: Lane = [0.0; LANES];
-        for (&e, prev) in self.energy_idx.iter().zip(self.prev_dw.iter_mut()) {
-            let (ye, de) = (&y[e], &dw[e]);
-            for l in 0..LANES {
-                let zp = ye[l] + de[l];
-                let zm = ye[l] + prev[l];
-                em[l] += zm * zm;
-                ep[l] += zp * zp;
-                prev[l] = de[l];
-            }
-        }
-        for l in 0..LANES {
-            self.energy[l] += wt[l] * c_minus * em[l];
-        }
-        if self.trace_every > 0 && k.is_multiple_of(self.trace_every) {
-            // E(t_k): the integral up to this sample.
-            let t = k / self.trace_every;
-            for (l, e) in self.energy.iter().enumerate().take(self.out_energy.len()) {
-                self.out_trace[l * self.n_trace + t] = *e;
-            }
-        }
-        for l in 0..LANES {
-            self.energy[l] += wt[l] * c_plus * ep[l];
+        if self.n_groups == 1 {
+            self.energy_one(k, y, dw, wt, c_minus, c_plus);
+        } else {
+            self.energy_groups(k, y, dw, wt, c_minus, c_plus);
         }
         for l in 0..LANES {
             self.samples[l] += wt[l];
@@ -149,7 +217,8 @@ impl Sink for SummarySink<'_> {
     fn nonfinite(&mut self, k: usize) -> [Option<usize>; LANES] {
         let mut out = [None; LANES];
         for l in 0..LANES {
-            let ok = self.energy[l].is_finite() && self.sumsq.iter().all(|s| s[l].is_finite());
+            let ok = self.energy.iter().all(|e| e[l].is_finite())
+                && self.sumsq.iter().all(|s| s[l].is_finite());
             if !ok {
                 out[l] = Some(k);
             }
@@ -158,10 +227,13 @@ impl Sink for SummarySink<'_> {
     }
 
     fn finish(&mut self) {
-        let lanes = self.out_energy.len();
+        let ng = self.n_groups;
+        let lanes = self.out_energy.len() / ng;
         let ns = self.stat_idx.len();
         for l in 0..lanes {
-            self.out_energy[l] = self.energy[l];
+            for (g, energy) in self.energy.iter().enumerate() {
+                self.out_energy[l * ng + g] = energy[l];
+            }
             // RMS over the samples the run produced (fewer for a stopped run)
             let count = self.samples[l];
             for s in 0..ns {

@@ -93,9 +93,12 @@ pub enum EnergyRule {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Output {
     /// Per-run energy of `energy`, RMS and peak of `stats`, the cumulative energy every
-    /// `trace_every` steps (0: none).
+    /// `trace_every` steps (0: none). The energy channels fall into `n_groups` sums:
+    /// channel `energy[j]` adds to sum `groups[j]` (one energy per run and group).
     Summary {
         energy: Vec<usize>,
+        groups: Vec<usize>,
+        n_groups: usize,
         stats: Vec<usize>,
         rule: EnergyRule,
         trace_every: usize,
@@ -236,7 +239,22 @@ impl Batch<'_> {
             return Err(impossible(format!("output {c} of {q}")));
         }
         match &self.output {
-            Output::Summary { .. } => {}
+            Output::Summary {
+                energy,
+                groups,
+                n_groups,
+                ..
+            } => {
+                if *n_groups == 0
+                    || groups.len() != energy.len()
+                    || groups.iter().any(|g| g >= n_groups)
+                {
+                    return Err(impossible(format!(
+                        "{} energy channels in groups {groups:?} of {n_groups}",
+                        energy.len()
+                    )));
+                }
+            }
             Output::Trajectory { channels, decimate } => {
                 if channels.is_empty() || *decimate == 0 {
                     return Err(impossible(

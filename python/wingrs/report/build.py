@@ -257,6 +257,16 @@ def _printed_and_scheduled(cases: Any) -> tuple[list[Verdict], dict[str, Any]]:
     return _verdicts(cases.model), _scheduled(cases.model, cases.ch5, lqg)
 
 
+def _preload() -> None:
+    """Import now what both this process and the forked one import later (scipy's solvers and their
+    dependencies, about 0.6 s), so that the forked process inherits it instead of importing it again."""
+    import scipy.linalg  # noqa: F401
+    import scipy.optimize  # noqa: F401
+    import scipy.special  # noqa: F401
+
+    from ..thesis import errata  # noqa: F401
+
+
 def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Callable[[str], None],
              workers: int) -> Reproduction:
     """Everything ``reproduce`` shows, with figures still being drawn (``r.extra["drawing"]``).
@@ -273,6 +283,7 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
 
     say("designs")
     cases = thesis_cases()
+    _preload()
     side = ForkedCall(_printed_and_scheduled, cases, fork=workers > 1)
     drawing: Rendering | None = None
     rest: Rendering | None = None

@@ -6,7 +6,7 @@ modes the notch hides; output against force disturbances; the energy against
 suppression trade-off across n and f. The design-by-design evaluation on the full
 plant (V-g, effort, margins, sweep) is the generic :mod:`wingrs.report.study`. May
 import: ``wingrs.analysis``, ``wingrs.design``, ``wingrs.thesis`` and ``wingrs.report``
-(runs, data, _loops).
+(runs, _loops).
 """
 
 from __future__ import annotations
@@ -23,10 +23,9 @@ from ..design import EffortIndex, LeastEffortDesign, conventional_gains, inner_g
 from ..design.lqg import LqgDesign, dc_suppression, lqg_design
 from ..errors import DesignError
 from ..model import StabilityBoundary, WingModel
-from ..thesis.cases import chapter5_design, nyquist_array_design
+from ..thesis.cases import ThesisCases, chapter5_design, nyquist_array_design
 from ._loops import state_matrices
-from .data import ReproductionData
-from .runs import monte_carlo
+from .runs import DisturbanceModel, monte_carlo
 
 __all__ = ["BeyondData", "compute_beyond", "scheduled_flutter", "V_MAX", "design_variant"]
 
@@ -93,8 +92,7 @@ def _scheduled(build: Callable[[float], Any]) -> Callable[[float], Any]:
     return design_at
 
 
-def _flutter(data: ReproductionData, lq: LqgDesign) -> dict[tuple[str, str, str], StabilityBoundary]:
-    c = data.cases
+def _flutter(c: ThesisCases, lq: LqgDesign) -> dict[tuple[str, str, str], StabilityBoundary]:
     assert c.na is not None
     fixed: dict[str, Any] = {"least effort": c.ch5, "Nyquist array": c.na, "LQG": lq}
     out: dict[tuple[str, str, str], StabilityBoundary] = {}
@@ -143,9 +141,8 @@ def _fixed_at(at: Callable[[float], Any]) -> Callable[[float], Any]:
     return lambda v: at(v).closed_loop(v, reduced=False)
 
 
-def _placement(data: ReproductionData, designs: dict[str, Any], runs: int, seed: int) -> list[dict[str, Any]]:
+def _placement(dm: DisturbanceModel, designs: dict[str, Any], runs: int, seed: int) -> list[dict[str, Any]]:
     rows = []
-    dm = data.energy.model
     for name, d in designs.items():
         for where in ("output", "force"):
             cl = d.closed_loop(0.0, reduced=False, disturbance=where)
@@ -156,9 +153,7 @@ def _placement(data: ReproductionData, designs: dict[str, Any], runs: int, seed:
     return rows
 
 
-def _tradeoff(data: ReproductionData, runs: int, seed: int) -> list[dict[str, float]]:
-    c = data.cases
-    dm = data.energy.model
+def _tradeoff(c: ThesisCases, dm: DisturbanceModel, runs: int, seed: int) -> list[dict[str, float]]:
     grid = [(float(f), c.ch5.n) for f in np.round(np.arange(0.05, 0.96, 0.15), 2)]
     grid += [(f, float(n)) for f in (0.2, 0.55) for n in np.round(np.linspace(-1.6, 1.0, 8), 3)]
     rows = []
@@ -183,14 +178,17 @@ def _tradeoff(data: ReproductionData, runs: int, seed: int) -> list[dict[str, fl
     return rows
 
 
-def compute_beyond(data: ReproductionData, lqg: LqgDesign, runs: int = 250, seed: int = 0,
-                   scheduled: Mapping[str, StabilityBoundary] | None = None) -> BeyondData:
-    """Compute every number of the chapter beyond the thesis.
+def compute_beyond(cases: ThesisCases, disturbance: DisturbanceModel, lqg: LqgDesign, runs: int = 250,
+                   seed: int = 0, scheduled: Mapping[str, StabilityBoundary] | None = None) -> BeyondData:
+    """Compute every number of the chapter beyond the thesis (from the designs alone: no thesis
+    chapter's result is needed, so it can be computed beside them).
 
     Parameters
     ----------
-    data : ReproductionData
-        The thesis reproduction (designs and disturbance model).
+    cases : ThesisCases
+        The thesis's designs (:func:`wingrs.thesis.cases.thesis_cases`).
+    disturbance : DisturbanceModel
+        The random disturbance of the energy studies.
     lqg : LqgDesign
         The LQG baseline.
     runs : int, optional
@@ -198,13 +196,13 @@ def compute_beyond(data: ReproductionData, lqg: LqgDesign, runs: int = 250, seed
     seed : int, optional
         Noise seed.
     scheduled : mapping, optional
-        :func:`scheduled_flutter` of ``data``'s model, chapter 5 design and ``lqg``, if already computed.
+        :func:`scheduled_flutter` of the model, the chapter 5 design and ``lqg``, if already computed.
 
     Returns
     -------
     BeyondData
     """
-    c = data.cases
+    c = cases
     assert c.na is not None
     target = float(np.mean(dc_suppression(c.ch5.closed_loop(0.0, reduced=True))))
     designs: dict[str, Any] = {"least effort": c.ch5, "Nyquist array": c.na, "LQG": lqg}
@@ -212,6 +210,6 @@ def compute_beyond(data: ReproductionData, lqg: LqgDesign, runs: int = 250, seed
                                    d.closed_loop(0.0, reduced=True, disturbance="force"))
               for name, d in designs.items()}
     sched = scheduled if scheduled is not None else scheduled_flutter(c.model, c.ch5, lqg)
-    flutter = {**_flutter(data, lqg), **{(name, "full", "scheduled"): b for name, b in sched.items()}}
-    return BeyondData(flutter, lqg, target, hidden, _placement(data, designs, runs, seed),
-                      _tradeoff(data, max(50, runs // 2), seed))
+    flutter = {**_flutter(c, lqg), **{(name, "full", "scheduled"): b for name, b in sched.items()}}
+    return BeyondData(flutter, lqg, target, hidden, _placement(disturbance, designs, runs, seed),
+                      _tradeoff(c, disturbance, max(50, runs // 2), seed))

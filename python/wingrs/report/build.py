@@ -28,7 +28,7 @@ from ..errors import InputError
 from ..model import WingModel
 from ..thesis.checks import Verdict, computed_values, verdict_table
 from ._forked import ForkedCall
-from .beyond import V_MAX, compute_beyond, scheduled_flutter
+from .beyond import V_MAX, BeyondData, compute_beyond, scheduled_flutter
 from .claims import Claim, check_claims
 from .data import DisturbanceModel, ReproductionData, compute_all
 from .document import Block, Cell, Document, Paragraph, Section, Table
@@ -243,8 +243,9 @@ def _scheduled(model: WingModel, ch5: Any, lqg: Any) -> dict[str, Any]:
     return scheduled_flutter(model, ch5, lqg)
 
 
-def _printed_and_scheduled(cases: Any) -> tuple[list[Verdict], dict[str, Any]]:
-    """The printed numbers' verdicts and the gain-scheduled flutter speeds (they need only the designs).
+def _designs_alone(cases: Any, disturbance: DisturbanceModel, runs: int, seed: int
+                   ) -> tuple[list[Verdict], BeyondData]:
+    """What needs only the designs: the printed numbers' verdicts and the chapter beyond the thesis.
 
     The LQG baseline computed here is the one the caller computes too (the same computation, so the same
     numbers); its warnings are the caller's to report, so they are not recorded here.
@@ -254,7 +255,9 @@ def _printed_and_scheduled(cases: Any) -> tuple[list[Verdict], dict[str, Any]]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         lqg = lqg_baseline(cases.ch5, model=cases.model)
-    return _verdicts(cases.model), _scheduled(cases.model, cases.ch5, lqg)
+    verdicts = _verdicts(cases.model)
+    scheduled = _scheduled(cases.model, cases.ch5, lqg)
+    return verdicts, compute_beyond(cases, disturbance, lqg, runs=runs, seed=seed, scheduled=scheduled)
 
 
 def _preload() -> None:
@@ -271,8 +274,8 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
              workers: int) -> Reproduction:
     """Everything ``reproduce`` shows, with figures still being drawn (``r.extra["drawing"]``).
 
-    With more than one worker, a forked process computes the printed numbers and the scheduled flutter
-    speeds (they need only the designs) while this one runs the Monte Carlo energy study; forked workers
+    With more than one worker, a forked process computes the printed numbers and the chapter beyond the
+    thesis (they need only the designs) while this one runs the Monte Carlo energy study; forked workers
     draw the chapters' figures once that is done, and the others as soon as they are known. Within
     each process every part is computed in one thread: the report records the warnings raised while it
     is computed, and ``warnings.catch_warnings`` (process-wide state) cannot tell a second thread's
@@ -284,11 +287,12 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
     say("designs")
     cases = thesis_cases()
     _preload()
-    side = ForkedCall(_printed_and_scheduled, cases, fork=workers > 1)
+    dm = disturbance or DisturbanceModel()
+    side = ForkedCall(_designs_alone, cases, dm, max(50, runs // 8), seed, fork=workers > 1)
     drawing: Rendering | None = None
     rest: Rendering | None = None
     try:
-        data = compute_all(runs=runs, seed=seed, disturbance=disturbance, progress=say, cases=cases)
+        data = compute_all(runs=runs, seed=seed, disturbance=dm, progress=say, cases=cases)
         chapters = thesis_figures(data)
         # The chapters' figures are drawn by forked workers (matplotlib only) while the rest is computed.
         drawing = Rendering(list(chapters.values()), workers if workers > 1 else 0)
@@ -300,8 +304,7 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
         studied = study_figures(study)
         # The study's figures start drawing now, in forked workers too, while the rest is computed.
         rest = Rendering(list(studied.values()), workers if workers > 1 else 0)
-        verdicts, scheduled = side.get()
-        beyond = compute_beyond(data, lqg, runs=max(50, runs // 8), seed=seed, scheduled=scheduled)
+        verdicts, beyond = side.get()
         J = data.cases.ch5.J
         minimisers = [float(x) for x in getattr(J, "minimisers", [])]
         last = {"B.1": tradeoff_figure(beyond.tradeoff, data.cases.ch5.n, minimisers)}

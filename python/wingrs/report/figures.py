@@ -10,6 +10,7 @@ data. May import: matplotlib (lazily), the standard library.
 
 from __future__ import annotations
 
+import functools
 import io
 import os
 from collections.abc import Callable, Sequence
@@ -66,8 +67,79 @@ def draw(spec: FigureSpec) -> Any:
     # does not lay every panel's ticks out twice to place its title.
     with matplotlib.rc_context(_TITLES):
         spec.draw(fig)
+    _lean_ticks(fig)
     _arrange(fig, spec.gaps)
     return fig
+
+
+_SUPERSCRIPT = str.maketrans("0123456789-\u2212", "\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079\u207b\u207b")
+
+
+def _lean_ticks(fig: Any) -> None:
+    """Ticks a reader uses, and no more: drawing a figure's ticks is most of its cost.
+
+    Where a panel kept matplotlib's default tick locators, the linear axes get 4 to 6 ticks
+    (instead of one per ~30 points of axis length), and every locator gives only the ticks inside the
+    view (matplotlib makes a tick object for each location it is given, drawn or not). Logarithmic axes
+    spanning more than 1.5 decades keep their minor ticks at 2 and 5 only (none beyond 3 decades), and
+    their labels are plain text with superscript digits (``10\u2075``) instead of mathtext; narrower ones
+    keep the minor ticks, whose labels then carry the values.
+    """
+    from matplotlib.ticker import AutoLocator, LogFormatterSciNotation, LogLocator, NullLocator
+
+    in_view_max_n, in_view_log, plain_log = _tickers()
+    for ax in fig.get_axes():
+        for axis, lim in ((ax.xaxis, ax.get_xlim), (ax.yaxis, ax.get_ylim)):
+            major, minor = axis.get_major_locator(), axis.get_minor_locator()
+            if type(major) is AutoLocator:
+                axis.set_major_locator(in_view_max_n(nbins=5, steps=[1, 2, 2.5, 5, 10], min_n_ticks=4))
+            elif type(major) is LogLocator:
+                axis.set_major_locator(in_view_log(base=major._base, subs=major._subs, numticks=major.numticks))
+                lo, hi = sorted(abs(x) for x in lim())
+                wide = hi > lo > 0 and hi / lo > 10**1.5
+                if type(minor) is LogLocator and wide:
+                    axis.set_minor_locator(in_view_log(subs=(2.0, 5.0)) if hi / lo <= 1e3 else NullLocator())
+            for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
+                             (axis.get_minor_formatter, axis.set_minor_formatter)):
+                f = get()
+                if type(f) is LogFormatterSciNotation:
+                    put(plain_log(base=f._base, labelOnlyBase=f.labelOnlyBase, minor_thresholds=f.minor_thresholds))
+
+
+@functools.cache
+def _tickers() -> tuple[Any, Any, Any]:
+    """The locators of :func:`_lean_ticks` (ticks inside the view only) and its plain-text log formatter."""
+    import numpy as np
+    from matplotlib.ticker import LogFormatterSciNotation, LogLocator, MaxNLocator
+
+    class InView:
+        axis: Any
+
+        def __call__(self) -> Any:
+            locs = np.asarray(super().__call__())  # type: ignore[misc]
+            t = self.axis.get_transform()
+            lo, hi = sorted(t.transform(self.axis.get_view_interval()))
+            tol = 1e-10 * (hi - lo)  # matplotlib's own test for a tick inside the view
+            with np.errstate(invalid="ignore", divide="ignore"):
+                x = t.transform(locs) if locs.size else locs
+            return locs[(x >= lo - tol) & (x <= hi + tol)]
+
+    class InViewMaxN(InView, MaxNLocator):
+        pass
+
+    class InViewLog(InView, LogLocator):
+        pass
+
+    class PlainLog(LogFormatterSciNotation):
+        def __call__(self, x: float, pos: Any = None) -> str:
+            s = str(super().__call__(x, pos))
+            if not s.startswith("$"):
+                return s
+            s = s.removeprefix("$\\mathdefault{").removesuffix("}$").replace("\\times", "\u00d7")
+            head, _, power = s.partition("^{")
+            return head + power.rstrip("}").translate(_SUPERSCRIPT)
+
+    return InViewMaxN, InViewLog, PlainLog
 
 
 def _arrange(fig: Any, gaps: tuple[float, float]) -> None:

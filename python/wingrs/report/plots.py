@@ -32,9 +32,12 @@ _NAMES = {"y[0]": "q1, leading edge", "y[1]": "q2, trailing edge"}
 
 
 def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str]], outputs: Sequence[str],
-                ylabel: str = DEFLECTION) -> None:
+                ylabel: str = DEFLECTION, legend: str = "best") -> None:
     """Small multiples of step responses: one row per (title, {curve: response}, stepped input), one column
     per output, one curve per entry of the dict.
+
+    A legend is drawn where a panel has several curves that the legend before it does not name already
+    (the curves of every panel share their colours), in the first column.
 
     Parameters
     ----------
@@ -45,8 +48,11 @@ def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str
         The outputs drawn (one column each).
     ylabel : str, optional
         Label of the y axes, with its unit.
+    legend : str, optional
+        Where the legend goes in its panel (a matplotlib ``loc``).
     """
     axes = fig.subplots(len(rows), len(outputs), squeeze=False, sharex=True)
+    named: list[str] = []
     for r, (title, curves, inp) in enumerate(rows):
         for c, out in enumerate(outputs):
             ax = axes[r, c]
@@ -57,8 +63,11 @@ def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str
             ax.set_title(f"{title}: {_NAMES.get(out, out)}", fontsize="small")
             ax.set_ylabel(ylabel, fontsize="small")
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize="x-small", loc="best")
-            ax.set_xlabel(_TIME)
+        if len(curves) > 1 and list(curves) != named:
+            axes[r, 0].legend(fontsize="x-small", loc=legend)
+            named = list(curves)
+    for ax in axes[-1]:
+        ax.set_xlabel(_TIME)
 
 
 def root_locus_panels(fig: Any, rl: Any, zeta: float | None, title: str) -> None:
@@ -177,17 +186,20 @@ def gershgorin_panels(fig: Any, arr: Any, name: str, units: str, titles: Sequenc
     titles : sequence of str
         One title per panel.
     """
+    from matplotlib.collections import LineCollection
+
     axes = fig.subplots(1, arr.size, squeeze=False)[0]
     th = np.linspace(0, 2 * np.pi, 64)
+    circle = np.stack([np.cos(th), np.sin(th)], axis=1)
     idx = np.unique(np.linspace(0, arr.omega.size - 1, 60).astype(int))
     for i, ax in enumerate(axes):
         g = arr.diagonal(i)
-        for t in idx:
-            r = arr.row_radius[t, i]
-            ax.plot(g[t].real + r * np.cos(th), g[t].imag + r * np.sin(th), color="C1", lw=0.5, alpha=0.6)
+        centres = np.stack([g[idx].real, g[idx].imag], axis=1)
+        circles = centres[:, None, :] + arr.row_radius[idx, i][:, None, None] * circle[None, :, :]
+        ax.add_collection(LineCollection(list(circles), colors="C1", linewidths=0.5, alpha=0.6,
+                                         label=f"row-{i + 1} Gershgorin bands"))
         e = f"{name}{i + 1}{i + 1}(jw)"
         ax.plot(g.real, g.imag, "C0", lw=1.3, label=e)
-        ax.plot([], [], color="C1", lw=0.8, label=f"row-{i + 1} Gershgorin bands")
         ax.plot([0], [0], "k+", ms=10, label="origin")
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.3)
@@ -250,9 +262,10 @@ def _open_loop(fig: Any, data: ReproductionData) -> None:
             ax.plot(resp.time, resp.outputs[out, inp], lw=1.0, label=name)
         ax.set_title(title, fontsize="small")
         ax.set_ylabel(DEFLECTION, fontsize="small")
-        ax.set_xlabel(_TIME)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small")
+    axes[0, 0].legend(fontsize="x-small", loc="upper right")  # the same two curves in every panel
+    for ax in axes[-1]:
+        ax.set_xlabel(_TIME)
 
 
 def _by_speed(resp: dict[float, TimeResponse], speeds: Sequence[float] = SPEEDS) -> dict[str, TimeResponse]:
@@ -285,24 +298,28 @@ def thesis_figures(data: ReproductionData) -> dict[str, FigureSpec]:
                   ("7.4 dual loop f = 0.5, r[0] step", {"f = 0.5": d.ch4_outer[0.5]}, "r[0]"),
                   ("7.5 dual loop f = 0, r[0] step", {"f = 0": d.ch4_outer[0.0]}, "r[0]")], _Y), (9.0, 8.0)),
         _spec("7.6", "Compensated inner loop, unit step on rbar, at 0 to 20 m/s (figures 7.6a-e)",
-              lambda f: step_panels(f, [("7.6a-e rbar step", _by_speed(d.ch5_inner), "rbar")], _Y), (9.0, 3.6)),
+              lambda f: step_panels(f, [("7.6a-e rbar step", _by_speed(d.ch5_inner), "rbar")], _Y, legend="lower right"),
+              (9.0, 3.6)),
         _spec("7.7", "Compensated dual loop (f = 0.55), unit steps on the references at 0 to 20 m/s "
               "(figures 7.7a-j)", lambda f: step_panels(f, [
                   ("7.7a,c,e,g,i r[0] step", _by_speed(d.ch5_steps), "r[0]"),
-                  ("7.7b,d,f,h,j r[1] step", _by_speed(d.ch5_steps), "r[1]")], _Y), (9.0, 6.2)),
+                  ("7.7b,d,f,h,j r[1] step", _by_speed(d.ch5_steps), "r[1]")], _Y, legend="lower right"),
+              (9.0, 6.2)),
         _spec("8.1", "Compensated dual loop, unit (1 %) steps on the output disturbances at 0 to 20 m/s "
               "(figures 8.1a-j)", lambda f: step_panels(f, [
                   ("8.1a,c,e,g,i delta[0] step", _by_speed(d.ch5_dist), "delta[0]"),
-                  ("8.1b,d,f,h,j delta[1] step", _by_speed(d.ch5_dist), "delta[1]")], _Y), (9.0, 6.2)),
+                  ("8.1b,d,f,h,j delta[1] step", _by_speed(d.ch5_dist), "delta[1]")], _Y, legend="upper right"),
+              (9.0, 6.2)),
         _spec("8.2", "Control energy under random disturbances for the gain ratios of figure 8.2 and the optimum: "
               "both measures (rows), absolute (left) and as paired differences from the optimum (right)",
               lambda f: _relative_panels(f, d), (10.0, 6.4)),
         _spec("9.1-9.2", "Nyquist-array closed loop, unit step on r[0], at 0 and 20 m/s", lambda f: step_panels(
-            f, [("9.1-9.2 r[0] step", _by_speed(d.na_steps, (0.0, 20.0)), "r[0]")], _Y), (9.0, 3.6)),
+            f, [("9.1-9.2 r[0] step", _by_speed(d.na_steps, (0.0, 20.0)), "r[0]")], _Y, legend="upper right"),
+              (9.0, 3.6)),
         _spec("9.3-9.4", "Nyquist-array closed loop, unit steps on the output disturbances at 0 and 20 m/s",
               lambda f: step_panels(f, [("9.3a/9.4a delta[0] step", _by_speed(d.na_dist, (0.0, 20.0)), "delta[0]"),
                                         ("9.3b/9.4b delta[1] step", _by_speed(d.na_dist, (0.0, 20.0)), "delta[1]")],
-                                    _Y), (9.0, 6.2)),
+                                    _Y, legend="upper right"), (9.0, 6.2)),
         _spec("9.5", "Control energy E_u under random disturbances: Nyquist array against least effort (log scale), "
               "with the relative width of the 95 % bands", lambda f: energy_panels(
                   f, {k: d.energy.results[k] for k in ("Nyquist array",

@@ -38,7 +38,8 @@ def _vg(fig: Any, s: ModelStudy) -> None:
             ax.scatter(v, y, s=3, color="C0" if row == 0 else "C1", label=name)
             ax.set_ylabel(lab, fontsize="x-small")
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize="x-small", loc="best", markerscale=3)
+        if row:  # the open loop against this design's closed loop (both columns alike); row 0 is its title
+            axes[row, 0].legend(fontsize="x-small", loc="best", markerscale=3)
         axes[row, 0].axhline(0.0, color="k", lw=0.8)
         axes[row, 0].set_ylim(max(-0.5, float(np.nanmin(z)) - 0.05), min(1.05, float(np.nanmax(z)) + 0.05))
         axes[row, 0].set_title(f"V-g: {name}", fontsize="small")
@@ -88,8 +89,9 @@ def _steps(fig: Any, s: ModelStudy) -> None:
             ax.set_title(f"{y} after a unit step on {inp}", fontsize="x-small")
             ax.set_ylabel(f"{y} ({s.settings.units.deflection})", fontsize="x-small")
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize="xx-small")
-            ax.set_xlabel(_T)
+    axes[0, 0].legend(fontsize="xx-small")  # every panel draws the designs in the same colours
+    for ax in axes[-1]:
+        ax.set_xlabel(_T)
 
 
 def _force(fig: Any, s: ModelStudy) -> None:
@@ -110,7 +112,7 @@ def _force(fig: Any, s: ModelStudy) -> None:
         ax.set_ylabel(f"|force| ({s.settings.units.force})", fontsize="small")
         ax.set_title(f"actuator forces after a unit step on {dl}", fontsize="small")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="xx-small", loc="best")
+    axes[0].legend(fontsize="xx-small", loc="best")  # the same curves in every panel
 
 
 def _margins(fig: Any, s: ModelStudy) -> None:
@@ -123,7 +125,7 @@ def _margins(fig: Any, s: ModelStudy) -> None:
         ax.set_title(f"at the plant {where}, up to each loop's flutter speed", fontsize="small")
         ax.set_ylim(0, 1.05)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small")
+    axes[0].legend(fontsize="x-small")  # the same designs in both panels
 
 
 def _sweep(fig: Any, s: ModelStudy) -> None:
@@ -144,7 +146,7 @@ def _sweep(fig: Any, s: ModelStudy) -> None:
     for ax in (ax1, ax2):
         ax.set_xlabel(_speed(s))
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small")
+    ax2.legend(fontsize="x-small")  # the same designs in both panels
 
 
 def _rl_drawer(rl: Any) -> Callable[[Any], None]:

@@ -78,7 +78,7 @@ _SUPERSCRIPT = str.maketrans("0123456789-\u2212", "\u2070\u00b9\u00b2\u00b3\u207
 def _lean_ticks(fig: Any) -> None:
     """Ticks a reader uses, and no more: drawing a figure's ticks is most of its cost.
 
-    Where a panel kept matplotlib's default tick locators, the linear axes get 4 to 6 ticks at steps of
+    Where a panel kept matplotlib's default tick locators, the linear axes get 3 to 7 ticks at steps of
     1, 2 or 5 (short labels; matplotlib's default makes one per ~30 points of axis length), and every
     locator gives only the ticks inside the view (matplotlib makes a tick object for each location it is
     given, drawn or not). Logarithmic axes spanning more than 1.5 decades keep their minor ticks at 2 and
@@ -92,7 +92,7 @@ def _lean_ticks(fig: Any) -> None:
         for axis, lim in ((ax.xaxis, ax.get_xlim), (ax.yaxis, ax.get_ylim)):
             major, minor = axis.get_major_locator(), axis.get_minor_locator()
             if type(major) is AutoLocator:
-                axis.set_major_locator(in_view_max_n(nbins=5, steps=[1, 2, 5, 10], min_n_ticks=4))
+                axis.set_major_locator(in_view_max_n(nbins=6, steps=[1, 2, 5, 10], min_n_ticks=3))
             elif type(major) is LogLocator:
                 axis.set_major_locator(in_view_log(base=major._base, subs=major._subs, numticks=major.numticks))
                 lo, hi = sorted(abs(x) for x in lim())

@@ -28,7 +28,8 @@ FORCE = "force (% of 444.8 N)"
 SPEED = "air speed v (m/s)"
 _TIME = "time (s)"
 _Y = ["y[0]", "y[1]"]
-_NAMES = {"y[0]": "q1, leading edge", "y[1]": "q2, trailing edge"}
+_NAMES = {"y[0]": "q1, leading edge", "y[1]": "q2, trailing edge", "q[0]": "q1, leading edge",
+          "q[1]": "q2, trailing edge"}
 
 
 def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str]], outputs: Sequence[str],
@@ -132,9 +133,10 @@ def energy_panels(fig: Any, curves: dict[str, SummaryResult], what: str, log: bo
     ax2.set_ylabel("95 % half-width / mean (%)", fontsize="small")
     ax2.set_title("relative width of the 95 % band", fontsize="small")
     ax2.set_xlabel(_TIME)
-    for ax in (ax1, ax2):
+    # Cumulative energies rise and the relative band narrows as time goes on: those corners stay empty.
+    for ax, loc in ((ax1, "lower right"), (ax2, "upper right")):
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small", loc="best")
+        ax.legend(fontsize="x-small", loc=loc)
 
 
 def _relative_panels(fig: Any, data: ReproductionData) -> None:
@@ -145,11 +147,12 @@ def _relative_panels(fig: Any, data: ReproductionData) -> None:
     for row, (src, what) in enumerate(((E.results, "E_u = integral of u1^2 + u2^2"),
                                        (E.inner, "E_4.10 = integral of sum k^2 sum h^2 y^2"))):
         ref = src[le[0]]
-        for lab in le:
+        for i, lab in enumerate(le):
             res = src[lab]
             mean, lo, hi = res.energy_band()
-            axes[row, 0].plot(res.energy_time, mean, lw=1.2, label=lab)
-            axes[row, 0].fill_between(res.energy_time, lo, hi, alpha=0.3)
+            colour = f"C{i}"  # each n in the same colour in every panel
+            axes[row, 0].plot(res.energy_time, mean, lw=1.2, color=colour, label=lab)
+            axes[row, 0].fill_between(res.energy_time, lo, hi, color=colour, alpha=0.3)
             if lab == le[0]:
                 continue
             d = res.energy_trace - ref.energy_trace
@@ -157,14 +160,18 @@ def _relative_panels(fig: Any, data: ReproductionData) -> None:
             with np.errstate(invalid="ignore", divide="ignore"):
                 rel = 100 * d.mean(axis=0) / m0
                 half = 100 * 1.96 * d.std(axis=0, ddof=1) / np.sqrt(d.shape[0]) / m0
-            axes[row, 1].plot(res.energy_time[1:], rel[1:], lw=1.2, label=lab)
-            axes[row, 1].fill_between(res.energy_time[1:], (rel - half)[1:], (rel + half)[1:], alpha=0.3)
+            axes[row, 1].plot(res.energy_time[1:], rel[1:], lw=1.2, color=colour, label=lab)
+            axes[row, 1].fill_between(res.energy_time[1:], (rel - half)[1:], (rel + half)[1:], color=colour,
+                                      alpha=0.3)
         axes[row, 0].set_ylabel(f"{what}\n(%^2 s)", fontsize="x-small")
         axes[row, 1].set_ylabel("paired difference from the\noptimum, % of its mean (%)", fontsize="x-small")
         axes[row, 1].axhline(0.0, color="k", lw=0.8)
     for ax in axes.ravel():
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small", loc="best")
+    for ax in axes[:, 0]:
+        ax.legend(fontsize="x-small", loc="upper left")  # the energies grow from the lower left corner
+    for ax in axes[:, 1]:
+        ax.legend(fontsize="x-small", loc="best")  # the differences lie where the noise puts them
     for ax in axes[1]:
         ax.set_xlabel(_TIME)
     for row, name in enumerate(("E_u", "E_4.10")):
@@ -248,24 +255,38 @@ def _effort_index(fig: Any, data: ReproductionData) -> None:
         ax.set_yscale("log")
         ax.set_xlabel("gain ratio n = k2 / k1 (dimensionless)")
         ax.set_ylabel("J(n) = (1 + n^2) |h|^2 (dimensionless)")
-        ax.set_title(title, fontsize="small")
-        ax.legend(["J(n)"], fontsize="x-small")
+        ax.set_title(title, fontsize="small")  # one curve, named by the y label: no legend
 
 
-def _open_loop(fig: Any, data: ReproductionData) -> None:
-    rows = [(f"{kind} model, step on {inp}", {"q1": data.open_loop[kind], "q2": data.open_loop[kind]}, inp)
-            for kind in ("full", "reduced") for inp in ("f[0]", "f[1]")]
-    axes = fig.subplots(2, 2, sharex=True, squeeze=False)
-    for ax, (title, curves, inp) in zip(axes.ravel(), rows, strict=True):
-        resp = next(iter(curves.values()))
-        for out, name in (("q[0]", "q1, leading edge"), ("q[1]", "q2, trailing edge")):
-            ax.plot(resp.time, resp.outputs[out, inp], lw=1.0, label=name)
+def _output_panels(fig: Any, panels: Sequence[tuple[str, TimeResponse, str]], outputs: Sequence[str],
+                   shape: tuple[int, int], legend: str) -> None:
+    """One panel per (title, response, stepped input), one curve per output; the outputs have the same colours
+    in every panel, so one legend (in the first) names them."""
+    axes = fig.subplots(*shape, squeeze=False, sharex=True)
+    for ax, (title, resp, inp) in zip(axes.ravel(), panels, strict=True):
+        for out in outputs:
+            t, y = resp.time, resp.outputs[out, inp]
+            step = max(1, t.size // 800)
+            ax.plot(t[::step], y[::step], lw=1.1, label=_NAMES.get(out, out))
         ax.set_title(title, fontsize="small")
         ax.set_ylabel(DEFLECTION, fontsize="small")
         ax.grid(True, alpha=0.3)
-    axes[0, 0].legend(fontsize="x-small", loc="upper right")  # the same two curves in every panel
+    axes[0, 0].legend(fontsize="x-small", loc=legend)
     for ax in axes[-1]:
         ax.set_xlabel(_TIME)
+
+
+def _open_loop(fig: Any, data: ReproductionData) -> None:
+    panels = [(f"{kind} model, step on {inp}", data.open_loop[kind], inp) for kind in ("full", "reduced")
+              for inp in ("f[0]", "f[1]")]
+    _output_panels(fig, panels, ["q[0]", "q[1]"], (2, 2), "upper right")
+
+
+def _uncompensated(fig: Any, data: ReproductionData) -> None:
+    panels = [("figure 7.3: inner loop, unit step on rbar", data.ch4_inner, "rbar"),
+              ("figure 7.4: dual loop with f = 0.5, unit step on r[0]", data.ch4_outer[0.5], "r[0]"),
+              ("figure 7.5: dual loop with f = 0, unit step on r[0]", data.ch4_outer[0.0], "r[0]")]
+    _output_panels(fig, panels, _Y, (3, 1), "lower right")
 
 
 def _by_speed(resp: dict[float, TimeResponse], speeds: Sequence[float] = SPEEDS) -> dict[str, TimeResponse]:
@@ -293,10 +314,7 @@ def thesis_figures(data: ReproductionData) -> dict[str, FigureSpec]:
         _spec("6.x", "Row dominance ratio against frequency: reduced, full and precompensated G0",
               lambda f: _dominance(f, d), (7.0, 4.0)),
         _spec("7.3-7.5", "Uncompensated loops at v = 0: inner loop (step on rbar), dual loop with f = 0.5 and "
-              "with f = 0 (step on r[0])", lambda f: step_panels(f, [
-                  ("7.3 inner loop, rbar step", {"inner loop": d.ch4_inner}, "rbar"),
-                  ("7.4 dual loop f = 0.5, r[0] step", {"f = 0.5": d.ch4_outer[0.5]}, "r[0]"),
-                  ("7.5 dual loop f = 0, r[0] step", {"f = 0": d.ch4_outer[0.0]}, "r[0]")], _Y), (9.0, 8.0)),
+              "with f = 0 (step on r[0]); both edges in each panel", lambda f: _uncompensated(f, d), (9.0, 7.2)),
         _spec("7.6", "Compensated inner loop, unit step on rbar, at 0 to 20 m/s (figures 7.6a-e)",
               lambda f: step_panels(f, [("7.6a-e rbar step", _by_speed(d.ch5_inner), "rbar")], _Y, legend="lower right"),
               (9.0, 3.6)),
@@ -335,14 +353,14 @@ def tradeoff_figure(tradeoff: list[dict[str, float]], n_opt: float, minimisers: 
     def draw(fig: Any) -> None:
         ax1, ax2 = fig.subplots(1, 2)
         pts = sorted([t for t in tradeoff if t["n"] == n_opt and t["stable"]], key=lambda t: t["f"])
-        ax1.plot([t["suppression"] for t in pts], [t["energy"] for t in pts], "o-", ms=3, label=f"n = {n_opt:.4f}")
+        ax1.plot([t["suppression"] for t in pts], [t["energy"] for t in pts], "o-", ms=3)
         for t in pts[:: max(1, len(pts) // 5)]:
             ax1.annotate(f"f = {t['f']:g}", (t["suppression"], t["energy"]), fontsize="x-small",
                          textcoords="offset points", xytext=(4, -9))
         ax1.set_xlabel("mean steady-state suppression (%)")
         ax1.set_ylabel("mean E_u over 10 s (%^2 s)")
         ax1.set_yscale("log")
-        ax1.set_title("what suppression costs: the outer gain f", fontsize="small")
+        ax1.set_title(f"what suppression costs: the outer gain f (n = {n_opt:.4f})", fontsize="small")
         for f in sorted({t["f"] for t in tradeoff if t["n"] != n_opt}):
             p2 = sorted([t for t in tradeoff if t["f"] == f and t["stable"] and t["n"] != n_opt],
                         key=lambda t: t["n"])
@@ -355,7 +373,7 @@ def tradeoff_figure(tradeoff: list[dict[str, float]], n_opt: float, minimisers: 
         ax2.set_title("what n changes: the inner-loop energy", fontsize="small")
         for ax in (ax1, ax2):
             ax.grid(True, which="both", alpha=0.3)
-            ax.legend(fontsize="x-small")
+        ax2.legend(fontsize="x-small", loc="upper right")  # the curves peak in the middle (a singular n)
 
     return FigureSpec("B.1", "Least effort at v = 0: control energy against disturbance suppression across the "
                       "outer gain f, and the inner-loop energy across the gain ratio n", draw, (10.0, 4.2))

@@ -72,7 +72,9 @@ def draw(spec: FigureSpec) -> Any:
     return fig
 
 
-_SUPERSCRIPT = str.maketrans("0123456789-\u2212", "\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079\u207b\u207b")
+# Plain-text exponents for the log-axis labels: "\u00b9\u2070\u207b\u00b3" instead of mathtext's 10^{-3}.
+_SUPERSCRIPT = str.maketrans("0123456789-\u2212", "\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079"
+                             "\u207b\u207b")
 
 
 def _lean_ticks(fig: Any) -> None:
@@ -85,52 +87,67 @@ def _lean_ticks(fig: Any) -> None:
     5 only (none beyond 3 decades), and their labels are plain text with superscript digits (``10\u2075``)
     instead of mathtext; narrower ones keep the minor ticks, whose labels then carry the values.
     """
-    from matplotlib.ticker import AutoLocator, LogFormatterSciNotation, LogLocator, NullLocator
+    from matplotlib.ticker import AutoLocator, LogFormatterSciNotation, LogLocator, MaxNLocator, NullLocator
 
-    in_view_max_n, in_view_log, plain_log = _tickers()
-    for ax in fig.get_axes():
+    in_view, plain_log = _tickers()
+    for ax in [*fig.get_axes(), *(child for ax in fig.get_axes() for child in ax.child_axes)]:  # colour bars too
         for axis, lim in ((ax.xaxis, ax.get_xlim), (ax.yaxis, ax.get_ylim)):
             major, minor = axis.get_major_locator(), axis.get_minor_locator()
             if type(major) is AutoLocator:
-                axis.set_major_locator(in_view_max_n(nbins=6, steps=[1, 2, 5, 10], min_n_ticks=3))
+                axis.set_major_locator(in_view(MaxNLocator(nbins=6, steps=[1, 2, 5, 10], min_n_ticks=3)))
             elif type(major) is LogLocator:
-                axis.set_major_locator(in_view_log(base=major._base, subs=major._subs, numticks=major.numticks))
+                axis.set_major_locator(in_view(major))
                 lo, hi = sorted(abs(x) for x in lim())
-                wide = hi > lo > 0 and hi / lo > 10**1.5
-                if type(minor) is LogLocator and wide:
-                    axis.set_minor_locator(in_view_log(subs=(2.0, 5.0)) if hi / lo <= 1e3 else NullLocator())
+                if type(minor) is LogLocator and hi > lo > 0 and hi / lo > 10**1.5:
+                    base = axis.get_transform().base
+                    axis.set_minor_locator(in_view(LogLocator(base, subs=(2.0, 5.0))) if hi / lo <= 1e3
+                                           else NullLocator())
             for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
                              (axis.get_minor_formatter, axis.set_minor_formatter)):
                 f = get()
                 if type(f) is LogFormatterSciNotation:
-                    put(plain_log(base=f._base, labelOnlyBase=f.labelOnlyBase, minor_thresholds=f.minor_thresholds))
+                    put(plain_log(base=axis.get_transform().base, labelOnlyBase=f.labelOnlyBase,
+                                  minor_thresholds=f.minor_thresholds))
 
 
 @functools.cache
-def _tickers() -> tuple[Any, Any, Any]:
-    """The locators of :func:`_lean_ticks` (ticks inside the view only) and its plain-text log formatter."""
+def _tickers() -> tuple[Any, Any]:
+    """The locator wrapper of :func:`_lean_ticks` (ticks inside the view only) and its plain-text log formatter."""
     import numpy as np
-    from matplotlib.ticker import LogFormatterSciNotation, LogLocator, MaxNLocator
+    from matplotlib.ticker import Locator, LogFormatterSciNotation
 
-    class InView:
-        axis: Any
+    class InView(Locator):
+        """The locations of another locator that lie inside the view (matplotlib's own test, to 1e-10)."""
+
+        def __init__(self, inner: Any) -> None:
+            self.inner = inner
+
+        def set_axis(self, axis: Any) -> None:
+            super().set_axis(axis)
+            self.inner.set_axis(axis)
+
+        def tick_values(self, vmin: float, vmax: float) -> Any:
+            return self.inner.tick_values(vmin, vmax)
+
+        def nonsingular(self, v0: float, v1: float) -> Any:
+            return self.inner.nonsingular(v0, v1)
+
+        def view_limits(self, vmin: float, vmax: float) -> Any:
+            return self.inner.view_limits(vmin, vmax)
 
         def __call__(self) -> Any:
-            locs = np.asarray(super().__call__())  # type: ignore[misc]
-            t = self.axis.get_transform()
-            lo, hi = sorted(t.transform(self.axis.get_view_interval()))
-            tol = 1e-10 * (hi - lo)  # matplotlib's own test for a tick inside the view
+            locs = np.asarray(self.inner())
+            axis: Any = self.axis
+            t = axis.get_transform()
+            lo, hi = sorted(t.transform(axis.get_view_interval()))
+            tol = 1e-10 * (hi - lo)
             with np.errstate(invalid="ignore", divide="ignore"):
                 x = t.transform(locs) if locs.size else locs
             return locs[(x >= lo - tol) & (x <= hi + tol)]
 
-    class InViewMaxN(InView, MaxNLocator):
-        pass
-
-    class InViewLog(InView, LogLocator):
-        pass
-
     class PlainLog(LogFormatterSciNotation):
+        """matplotlib's log labels with the exponent in superscript digits instead of mathtext."""
+
         def __call__(self, x: float, pos: Any = None) -> str:
             s = str(super().__call__(x, pos))
             if not s.startswith("$"):
@@ -139,7 +156,7 @@ def _tickers() -> tuple[Any, Any, Any]:
             head, _, power = s.partition("^{")
             return head + power.rstrip("}").translate(_SUPERSCRIPT)
 
-    return InViewMaxN, InViewLog, PlainLog
+    return InView, PlainLog
 
 
 def _arrange(fig: Any, gaps: tuple[float, float]) -> None:

@@ -316,8 +316,8 @@ def thesis_figures(data: ReproductionData) -> dict[str, FigureSpec]:
         _spec("7.3-7.5", "Uncompensated loops at v = 0: inner loop (step on rbar), dual loop with f = 0.5 and "
               "with f = 0 (step on r[0]); both edges in each panel", lambda f: _uncompensated(f, d), (9.0, 7.2)),
         _spec("7.6", "Compensated inner loop, unit step on rbar, at 0 to 20 m/s (figures 7.6a-e)",
-              lambda f: step_panels(f, [("7.6a-e rbar step", _by_speed(d.ch5_inner), "rbar")], _Y, legend="lower right"),
-              (9.0, 3.6)),
+              lambda f: step_panels(f, [("7.6a-e rbar step", _by_speed(d.ch5_inner), "rbar")], _Y,
+                                    legend="lower right"), (9.0, 3.6)),
         _spec("7.7", "Compensated dual loop (f = 0.55), unit steps on the references at 0 to 20 m/s "
               "(figures 7.7a-j)", lambda f: step_panels(f, [
                   ("7.7a,c,e,g,i r[0] step", _by_speed(d.ch5_steps), "r[0]"),

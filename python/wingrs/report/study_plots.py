@@ -121,10 +121,10 @@ def _margins(fig: Any, s: ModelStudy) -> None:
         for d in s.designs.values():
             ax.plot(d.margin_speeds, d.margins_vs_speed[where], "o-", ms=3, lw=1.0, label=d.label)
         ax.set_xlabel(_speed(s))
-        ax.set_ylabel("disk margin alpha = 1 / max sigma(S) (dimensionless)", fontsize="x-small")
         ax.set_title(f"at the plant {where}, up to each loop's flutter speed", fontsize="small")
         ax.set_ylim(0, 1.05)
         ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel("disk margin alpha = 1 / max sigma(S) (dimensionless)", fontsize="x-small")  # shared
     axes[0].legend(fontsize="x-small")  # the same designs in both panels
 
 

@@ -20,7 +20,8 @@ from ..thesis.cases import SPEEDS
 from .data import ReproductionData
 from .figures import FigureSpec
 
-__all__ = ["thesis_figures", "DEFLECTION", "FORCE", "SPEED", "step_panels", "root_locus_panels", "energy_panels"]
+__all__ = ["thesis_figures", "DEFLECTION", "FORCE", "SPEED", "step_panels", "root_locus_panels", "energy_panels",
+           "time_axes"]
 
 #: Axis units of the thesis wing (section 3.1: 100 % = 0.254 mm, 444.8 N).
 DEFLECTION = "deflection (% of 0.254 mm)"
@@ -67,7 +68,27 @@ def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str
         if len(curves) > 1 and list(curves) != named:
             axes[r, 0].legend(fontsize="x-small", loc=legend)
             named = list(curves)
-    for ax in axes[-1]:
+    time_axes(axes)
+
+
+def time_axes(axes: Any, start: float | None = None) -> None:
+    """End the time axes of a figure's panels where the curves do, and label them on the bottom row.
+
+    Without margins the ticks fall on round times (0, 1, ... 5 s), and fewer of them fit the axis.
+
+    Parameters
+    ----------
+    axes : 2-D array of matplotlib Axes
+        The panels (rows, columns); their x axes are time.
+    start : float, optional
+        Where the axes begin (default: where the earliest curve does).
+    """
+    grid = np.atleast_2d(np.asarray(axes, dtype=object))
+    lo = min(ax.dataLim.x0 for ax in grid.flat) if start is None else start
+    hi = max(ax.dataLim.x1 for ax in grid.flat)
+    for ax in grid.flat:
+        ax.set_xlim(lo, hi)
+    for ax in grid[-1]:
         ax.set_xlabel(_TIME)
 
 
@@ -132,7 +153,7 @@ def energy_panels(fig: Any, curves: dict[str, SummaryResult], what: str, log: bo
     ax1.set_title(f"mean of {runs} runs with its 95 % confidence band", fontsize="small")
     ax2.set_ylabel("95 % half-width / mean (%)", fontsize="small")
     ax2.set_title("relative width of the 95 % band", fontsize="small")
-    ax2.set_xlabel(_TIME)
+    time_axes(np.array([[ax1], [ax2]]), start=0.0)
     # Cumulative energies rise and the relative band narrows as time goes on: those corners stay empty.
     for ax, loc in ((ax1, "lower right"), (ax2, "upper right")):
         ax.grid(True, which="both", alpha=0.3)
@@ -151,7 +172,8 @@ def _relative_panels(fig: Any, data: ReproductionData) -> None:
             res = src[lab]
             mean, lo, hi = res.energy_band()
             colour = f"C{i}"  # each n in the same colour in every panel
-            axes[row, 0].plot(res.energy_time, mean, lw=1.2, color=colour, label=lab)
+            short = lab.removeprefix("least effort, ")  # every curve is least effort (the titles say so)
+            axes[row, 0].plot(res.energy_time, mean, lw=1.2, color=colour, label=short)
             axes[row, 0].fill_between(res.energy_time, lo, hi, color=colour, alpha=0.3)
             if lab == le[0]:
                 continue
@@ -160,7 +182,7 @@ def _relative_panels(fig: Any, data: ReproductionData) -> None:
             with np.errstate(invalid="ignore", divide="ignore"):
                 rel = 100 * d.mean(axis=0) / m0
                 half = 100 * 1.96 * d.std(axis=0, ddof=1) / np.sqrt(d.shape[0]) / m0
-            axes[row, 1].plot(res.energy_time[1:], rel[1:], lw=1.2, color=colour, label=lab)
+            axes[row, 1].plot(res.energy_time[1:], rel[1:], lw=1.2, color=colour, label=short)
             axes[row, 1].fill_between(res.energy_time[1:], (rel - half)[1:], (rel + half)[1:], color=colour,
                                       alpha=0.3)
         axes[row, 0].set_ylabel(f"{what}\n(%^2 s)", fontsize="x-small")
@@ -172,10 +194,9 @@ def _relative_panels(fig: Any, data: ReproductionData) -> None:
         ax.legend(fontsize="x-small", loc="upper left")  # the energies grow from the lower left corner
     for ax in axes[:, 1]:
         ax.legend(fontsize="x-small", loc="best")  # the differences lie where the noise puts them
-    for ax in axes[1]:
-        ax.set_xlabel(_TIME)
+    time_axes(axes, start=0.0)
     for row, name in enumerate(("E_u", "E_4.10")):
-        axes[row, 0].set_title(f"{name}: mean of {E.runs} runs, 95 % band", fontsize="small")
+        axes[row, 0].set_title(f"{name} of least effort: mean of {E.runs} runs, 95 % band", fontsize="small")
         axes[row, 1].set_title(f"{name}: paired difference from the optimum n (same noise)", fontsize="small")
 
 
@@ -272,8 +293,7 @@ def _output_panels(fig: Any, panels: Sequence[tuple[str, TimeResponse, str]], ou
         ax.set_ylabel(DEFLECTION, fontsize="small")
         ax.grid(True, alpha=0.3)
     axes[0, 0].legend(fontsize="x-small", loc=legend)
-    for ax in axes[-1]:
-        ax.set_xlabel(_TIME)
+    time_axes(axes)
 
 
 def _open_loop(fig: Any, data: ReproductionData) -> None:

@@ -13,12 +13,10 @@ from typing import Any
 import numpy as np
 
 from .figures import FigureSpec
-from .plots import gershgorin_panels, root_locus_panels
+from .plots import gershgorin_panels, root_locus_panels, time_axes
 from .study import ModelStudy, vg_points
 
 __all__ = ["study_figures"]
-
-_T = "time (s)"
 
 
 def _speed(s: ModelStudy) -> str:
@@ -90,8 +88,7 @@ def _steps(fig: Any, s: ModelStudy) -> None:
             ax.set_ylabel(f"{y} ({s.settings.units.deflection})", fontsize="x-small")
             ax.grid(True, alpha=0.3)
     axes[0, 0].legend(fontsize="xx-small")  # every panel draws the designs in the same colours
-    for ax in axes[-1]:
-        ax.set_xlabel(_T)
+    time_axes(axes)
 
 
 def _force(fig: Any, s: ModelStudy) -> None:
@@ -108,11 +105,11 @@ def _force(fig: Any, s: ModelStudy) -> None:
             ax.axhline(lim, color="k", lw=1.2, label=f"force limit {lim:g}")
         ax.set_yscale("log")
         ax.set_ylim(bottom=max(1e-3, ax.get_ylim()[0]))
-        ax.set_xlabel(_T)
         ax.set_ylabel(f"|force| ({s.settings.units.force})", fontsize="small")
         ax.set_title(f"actuator forces after a unit step on {dl}", fontsize="small")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize="xx-small", loc="best")  # the same curves in every panel
+    time_axes(axes[None, :])
 
 
 def _margins(fig: Any, s: ModelStudy) -> None:

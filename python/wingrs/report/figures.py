@@ -21,6 +21,9 @@ __all__ = ["FigureSpec", "draw", "render_png", "render_all", "Rendering", "missi
 
 _DPI = 80
 _TITLES: Any = {"axes.titley": 1.0, "axes.titlepad": 6.0}  # rc keys are typed as literals
+# Glyphs drawn as FreeType outlines without hinting: a third less time per text than matplotlib's default
+# (forced auto-hinting), the same letters to the eye at 80 dpi.
+_GLYPHS: Any = {"text.hinting": "no_hinting"}
 
 
 @dataclass(frozen=True)
@@ -80,7 +83,7 @@ _SUPERSCRIPT = str.maketrans("0123456789-\u2212", "\u2070\u00b9\u00b2\u00b3\u207
 def _lean_ticks(fig: Any) -> None:
     """Ticks a reader uses, and no more: drawing a figure's ticks is most of its cost.
 
-    Where a panel kept matplotlib's default tick locators, the linear axes get 3 to 7 ticks at steps of
+    Where a panel kept matplotlib's default tick locators, the linear axes get 3 to 6 ticks at steps of
     1, 2 or 5 (short labels; matplotlib's default makes one per ~30 points of axis length), and every
     locator gives only the ticks inside the view (matplotlib makes a tick object for each location it is
     given, drawn or not). Logarithmic axes spanning more than 1.5 decades keep their minor ticks at 2 and
@@ -90,11 +93,11 @@ def _lean_ticks(fig: Any) -> None:
     from matplotlib.ticker import AutoLocator, LogFormatterSciNotation, LogLocator, MaxNLocator, NullLocator
 
     in_view, plain_log = _tickers()
-    for ax in [*fig.get_axes(), *(child for ax in fig.get_axes() for child in ax.child_axes)]:  # colour bars too
+    for ax in [*fig.get_axes(), *(child for parent in fig.get_axes() for child in parent.child_axes)]:  # colour bars
         for axis, lim in ((ax.xaxis, ax.get_xlim), (ax.yaxis, ax.get_ylim)):
             major, minor = axis.get_major_locator(), axis.get_minor_locator()
             if type(major) is AutoLocator:
-                axis.set_major_locator(in_view(MaxNLocator(nbins=6, steps=[1, 2, 5, 10], min_n_ticks=3)))
+                axis.set_major_locator(in_view(MaxNLocator(nbins=5, steps=[1, 2, 5, 10], min_n_ticks=3)))
             elif type(major) is LogLocator:
                 axis.set_major_locator(in_view(major))
                 lo, hi = sorted(abs(x) for x in lim())
@@ -181,9 +184,12 @@ def render_png(spec: FigureSpec) -> bytes:
     ----------
     spec : FigureSpec
     """
+    import matplotlib
+
     fig = draw(spec)
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None}, pil_kwargs={"compress_level": 2})
+    with matplotlib.rc_context(_GLYPHS):
+        fig.savefig(buf, format="png", metadata={"Software": None}, pil_kwargs={"compress_level": 2})
     return buf.getvalue()
 
 

@@ -33,6 +33,11 @@ _NAMES = {"y[0]": "q1, leading edge", "y[1]": "q2, trailing edge", "q[0]": "q1, 
           "q[1]": "q2, trailing edge"}
 
 
+def _thin(n: int) -> np.ndarray:
+    """Indices of about 800 of ``n`` samples, the last one included (a time axis ends on it)."""
+    return np.unique(np.r_[np.arange(0, n, max(1, n // 800)), n - 1])
+
+
 def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str]], outputs: Sequence[str],
                 ylabel: str = DEFLECTION, legend: str = "best") -> None:
     """Small multiples of step responses: one row per (title, {curve: response}, stepped input), one column
@@ -59,9 +64,8 @@ def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str
         for c, out in enumerate(outputs):
             ax = axes[r, c]
             for label, resp in curves.items():
-                t, y = resp.time, resp.outputs[out, inp]
-                step = max(1, t.size // 800)
-                ax.plot(t[::step], y[::step], lw=1.1, label=label)
+                k = _thin(resp.time.size)
+                ax.plot(resp.time[k], resp.outputs[out, inp][k], lw=1.1, label=label)
             ax.set_title(f"{title}: {_NAMES.get(out, out)}", fontsize="small")
             ax.set_ylabel(ylabel, fontsize="small")
             ax.grid(True, alpha=0.3)
@@ -285,10 +289,9 @@ def _output_panels(fig: Any, panels: Sequence[tuple[str, TimeResponse, str]], ou
     in every panel, so one legend (in the first) names them."""
     axes = fig.subplots(*shape, squeeze=False, sharex=True)
     for ax, (title, resp, inp) in zip(axes.ravel(), panels, strict=True):
+        k = _thin(resp.time.size)
         for out in outputs:
-            t, y = resp.time, resp.outputs[out, inp]
-            step = max(1, t.size // 800)
-            ax.plot(t[::step], y[::step], lw=1.1, label=_NAMES.get(out, out))
+            ax.plot(resp.time[k], resp.outputs[out, inp][k], lw=1.1, label=_NAMES.get(out, out))
         ax.set_title(title, fontsize="small")
         ax.set_ylabel(DEFLECTION, fontsize="small")
         ax.grid(True, alpha=0.3)

@@ -10,6 +10,7 @@ data. May import: matplotlib (lazily), the standard library.
 
 from __future__ import annotations
 
+import functools
 import io
 import os
 from collections.abc import Callable, Sequence
@@ -20,6 +21,9 @@ __all__ = ["FigureSpec", "draw", "render_png", "render_all", "Rendering", "missi
 
 _DPI = 80
 _TITLES: Any = {"axes.titley": 1.0, "axes.titlepad": 6.0}  # rc keys are typed as literals
+# Glyphs drawn as FreeType outlines without hinting: a third less time per text than matplotlib's default
+# (forced auto-hinting), the same letters to the eye at 80 dpi.
+_GLYPHS: Any = {"text.hinting": "no_hinting"}
 
 
 @dataclass(frozen=True)
@@ -66,8 +70,96 @@ def draw(spec: FigureSpec) -> Any:
     # does not lay every panel's ticks out twice to place its title.
     with matplotlib.rc_context(_TITLES):
         spec.draw(fig)
+    _lean_ticks(fig)
     _arrange(fig, spec.gaps)
     return fig
+
+
+# Plain-text exponents for the log-axis labels: "\u00b9\u2070\u207b\u00b3" instead of mathtext's 10^{-3}.
+_SUPERSCRIPT = str.maketrans("0123456789-\u2212", "\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079"
+                             "\u207b\u207b")
+
+
+def _lean_ticks(fig: Any) -> None:
+    """Ticks a reader uses, and no more: drawing a figure's ticks is most of its cost.
+
+    Where a panel kept matplotlib's default tick locators, the linear axes get 3 to 6 ticks at steps of
+    1, 2 or 5 (short labels; matplotlib's default makes one per ~30 points of axis length), and every
+    locator gives only the ticks inside the view (matplotlib makes a tick object for each location it is
+    given, drawn or not). Logarithmic axes spanning more than 1.5 decades keep their minor ticks at 2 and
+    5 only (none beyond 3 decades), and their labels are plain text with superscript digits (``10\u2075``)
+    instead of mathtext; narrower ones keep the minor ticks, whose labels then carry the values.
+    """
+    from matplotlib.ticker import AutoLocator, LogFormatterSciNotation, LogLocator, MaxNLocator, NullLocator
+
+    in_view, plain_log = _tickers()
+    for ax in [*fig.get_axes(), *(child for parent in fig.get_axes() for child in parent.child_axes)]:  # colour bars
+        for axis, lim in ((ax.xaxis, ax.get_xlim), (ax.yaxis, ax.get_ylim)):
+            major, minor = axis.get_major_locator(), axis.get_minor_locator()
+            if type(major) is AutoLocator:
+                axis.set_major_locator(in_view(MaxNLocator(nbins=5, steps=[1, 2, 5, 10], min_n_ticks=3)))
+            elif type(major) is LogLocator:
+                axis.set_major_locator(in_view(major))
+                lo, hi = sorted(abs(x) for x in lim())
+                if type(minor) is LogLocator and hi > lo > 0 and hi / lo > 10**1.5:
+                    base = axis.get_transform().base
+                    axis.set_minor_locator(in_view(LogLocator(base, subs=(2.0, 5.0))) if hi / lo <= 1e3
+                                           else NullLocator())
+            for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
+                             (axis.get_minor_formatter, axis.set_minor_formatter)):
+                f = get()
+                if type(f) is LogFormatterSciNotation:
+                    put(plain_log(base=axis.get_transform().base, labelOnlyBase=f.labelOnlyBase,
+                                  minor_thresholds=f.minor_thresholds))
+
+
+@functools.cache
+def _tickers() -> tuple[Any, Any]:
+    """The locator wrapper of :func:`_lean_ticks` (ticks inside the view only) and its plain-text log formatter."""
+    import numpy as np
+    from matplotlib.ticker import Locator, LogFormatterSciNotation
+
+    class InView(Locator):
+        """The locations of another locator that lie inside the view (matplotlib's own test, to 1e-10)."""
+
+        def __init__(self, inner: Any) -> None:
+            self.inner = inner
+
+        def set_axis(self, axis: Any) -> None:
+            super().set_axis(axis)
+            self.inner.set_axis(axis)
+
+        def tick_values(self, vmin: float, vmax: float) -> Any:
+            return self.inner.tick_values(vmin, vmax)
+
+        def nonsingular(self, v0: float, v1: float) -> Any:
+            return self.inner.nonsingular(v0, v1)
+
+        def view_limits(self, vmin: float, vmax: float) -> Any:
+            return self.inner.view_limits(vmin, vmax)
+
+        def __call__(self) -> Any:
+            locs = np.asarray(self.inner())
+            axis: Any = self.axis
+            t = axis.get_transform()
+            lo, hi = sorted(t.transform(axis.get_view_interval()))
+            tol = 1e-10 * (hi - lo)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                x = t.transform(locs) if locs.size else locs
+            return locs[(x >= lo - tol) & (x <= hi + tol)]
+
+    class PlainLog(LogFormatterSciNotation):
+        """matplotlib's log labels with the exponent in superscript digits instead of mathtext."""
+
+        def __call__(self, x: float, pos: Any = None) -> str:
+            s = str(super().__call__(x, pos))
+            if not s.startswith("$"):
+                return s
+            s = s.removeprefix("$\\mathdefault{").removesuffix("}$").replace("\\times", "\u00d7")
+            head, _, power = s.partition("^{")
+            return head + power.rstrip("}").translate(_SUPERSCRIPT)
+
+    return InView, PlainLog
 
 
 def _arrange(fig: Any, gaps: tuple[float, float]) -> None:
@@ -92,9 +184,12 @@ def render_png(spec: FigureSpec) -> bytes:
     ----------
     spec : FigureSpec
     """
+    import matplotlib
+
     fig = draw(spec)
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None}, pil_kwargs={"compress_level": 2})
+    with matplotlib.rc_context(_GLYPHS):
+        fig.savefig(buf, format="png", metadata={"Software": None}, pil_kwargs={"compress_level": 2})
     return buf.getvalue()
 
 

@@ -20,7 +20,8 @@ from ..thesis.cases import SPEEDS
 from .data import ReproductionData
 from .figures import FigureSpec
 
-__all__ = ["thesis_figures", "DEFLECTION", "FORCE", "SPEED", "step_panels", "root_locus_panels", "energy_panels"]
+__all__ = ["thesis_figures", "DEFLECTION", "FORCE", "SPEED", "step_panels", "root_locus_panels", "energy_panels",
+           "time_axes"]
 
 #: Axis units of the thesis wing (section 3.1: 100 % = 0.254 mm, 444.8 N).
 DEFLECTION = "deflection (% of 0.254 mm)"
@@ -28,13 +29,22 @@ FORCE = "force (% of 444.8 N)"
 SPEED = "air speed v (m/s)"
 _TIME = "time (s)"
 _Y = ["y[0]", "y[1]"]
-_NAMES = {"y[0]": "q1, leading edge", "y[1]": "q2, trailing edge"}
+_NAMES = {"y[0]": "q1, leading edge", "y[1]": "q2, trailing edge", "q[0]": "q1, leading edge",
+          "q[1]": "q2, trailing edge"}
+
+
+def _thin(n: int) -> np.ndarray:
+    """Indices of about 800 of ``n`` samples, the last one included (a time axis ends on it)."""
+    return np.unique(np.r_[np.arange(0, n, max(1, n // 800)), n - 1])
 
 
 def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str]], outputs: Sequence[str],
-                ylabel: str = DEFLECTION) -> None:
+                ylabel: str = DEFLECTION, legend: str = "best") -> None:
     """Small multiples of step responses: one row per (title, {curve: response}, stepped input), one column
     per output, one curve per entry of the dict.
+
+    A legend is drawn where a panel has several curves that the legend before it does not name already
+    (the curves of every panel share their colours), in the first column.
 
     Parameters
     ----------
@@ -45,20 +55,45 @@ def step_panels(fig: Any, rows: Sequence[tuple[str, dict[str, TimeResponse], str
         The outputs drawn (one column each).
     ylabel : str, optional
         Label of the y axes, with its unit.
+    legend : str, optional
+        Where the legend goes in its panel (a matplotlib ``loc``).
     """
     axes = fig.subplots(len(rows), len(outputs), squeeze=False, sharex=True)
+    named: list[str] = []
     for r, (title, curves, inp) in enumerate(rows):
         for c, out in enumerate(outputs):
             ax = axes[r, c]
             for label, resp in curves.items():
-                t, y = resp.time, resp.channel(out, inp)
-                step = max(1, t.size // 800)
-                ax.plot(t[::step], y[::step], lw=1.1, label=label)
+                k = _thin(resp.time.size)
+                ax.plot(resp.time[k], resp.channel(out, inp)[k], lw=1.1, label=label)
             ax.set_title(f"{title}: {_NAMES.get(out, out)}", fontsize="small")
             ax.set_ylabel(ylabel, fontsize="small")
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize="x-small", loc="best")
-            ax.set_xlabel(_TIME)
+        if len(curves) > 1 and list(curves) != named:
+            axes[r, 0].legend(fontsize="x-small", loc=legend)
+            named = list(curves)
+    time_axes(axes)
+
+
+def time_axes(axes: Any, start: float | None = None) -> None:
+    """End the time axes of a figure's panels where the curves do, and label them on the bottom row.
+
+    Without margins the ticks fall on round times (0, 1, ... 5 s), and fewer of them fit the axis.
+
+    Parameters
+    ----------
+    axes : 2-D array of matplotlib Axes
+        The panels (rows, columns); their x axes are time.
+    start : float, optional
+        Where the axes begin (default: where the earliest curve does).
+    """
+    grid = np.atleast_2d(np.asarray(axes, dtype=object))
+    lo = min(ax.dataLim.x0 for ax in grid.flat) if start is None else start
+    hi = max(ax.dataLim.x1 for ax in grid.flat)
+    for ax in grid.flat:
+        ax.set_xlim(lo, hi)
+    for ax in grid[-1]:
+        ax.set_xlabel(_TIME)
 
 
 def root_locus_panels(fig: Any, rl: Any, zeta: float | None, title: str) -> None:
@@ -122,10 +157,11 @@ def energy_panels(fig: Any, curves: dict[str, SummaryResult], what: str, log: bo
     ax1.set_title(f"mean of {runs} runs with its 95 % confidence band", fontsize="small")
     ax2.set_ylabel("95 % half-width / mean (%)", fontsize="small")
     ax2.set_title("relative width of the 95 % band", fontsize="small")
-    ax2.set_xlabel(_TIME)
-    for ax in (ax1, ax2):
+    time_axes(np.array([[ax1], [ax2]]), start=0.0)
+    # Cumulative energies rise and the relative band narrows as time goes on: those corners stay empty.
+    for ax, loc in ((ax1, "lower right"), (ax2, "upper right")):
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small", loc="best")
+        ax.legend(fontsize="x-small", loc=loc)
 
 
 def _relative_panels(fig: Any, data: ReproductionData) -> None:
@@ -136,11 +172,13 @@ def _relative_panels(fig: Any, data: ReproductionData) -> None:
     for row, (src, what) in enumerate(((E.results, "E_u = integral of u1^2 + u2^2"),
                                        (E.inner, "E_4.10 = integral of sum k^2 sum h^2 y^2"))):
         ref = src[le[0]]
-        for lab in le:
+        for i, lab in enumerate(le):
             res = src[lab]
             mean, lo, hi = res.energy_band()
-            axes[row, 0].plot(res.energy_time, mean, lw=1.2, label=lab)
-            axes[row, 0].fill_between(res.energy_time, lo, hi, alpha=0.3)
+            colour = f"C{i}"  # each n in the same colour in every panel
+            short = lab.removeprefix("least effort, ")  # every curve is least effort (the titles say so)
+            axes[row, 0].plot(res.energy_time, mean, lw=1.2, color=colour, label=short)
+            axes[row, 0].fill_between(res.energy_time, lo, hi, color=colour, alpha=0.3)
             if lab == le[0]:
                 continue
             d = res.energy_trace - ref.energy_trace
@@ -148,18 +186,21 @@ def _relative_panels(fig: Any, data: ReproductionData) -> None:
             with np.errstate(invalid="ignore", divide="ignore"):
                 rel = 100 * d.mean(axis=0) / m0
                 half = 100 * 1.96 * d.std(axis=0, ddof=1) / np.sqrt(d.shape[0]) / m0
-            axes[row, 1].plot(res.energy_time[1:], rel[1:], lw=1.2, label=lab)
-            axes[row, 1].fill_between(res.energy_time[1:], (rel - half)[1:], (rel + half)[1:], alpha=0.3)
+            axes[row, 1].plot(res.energy_time[1:], rel[1:], lw=1.2, color=colour, label=short)
+            axes[row, 1].fill_between(res.energy_time[1:], (rel - half)[1:], (rel + half)[1:], color=colour,
+                                      alpha=0.3)
         axes[row, 0].set_ylabel(f"{what}\n(%^2 s)", fontsize="x-small")
         axes[row, 1].set_ylabel("paired difference from the\noptimum, % of its mean (%)", fontsize="x-small")
         axes[row, 1].axhline(0.0, color="k", lw=0.8)
     for ax in axes.ravel():
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small", loc="best")
-    for ax in axes[1]:
-        ax.set_xlabel(_TIME)
+    for ax in axes[:, 0]:
+        ax.legend(fontsize="x-small", loc="upper left")  # the energies grow from the lower left corner
+    for ax in axes[:, 1]:
+        ax.legend(fontsize="x-small", loc="best")  # the differences lie where the noise puts them
+    time_axes(axes, start=0.0)
     for row, name in enumerate(("E_u", "E_4.10")):
-        axes[row, 0].set_title(f"{name}: mean of {E.runs} runs, 95 % band", fontsize="small")
+        axes[row, 0].set_title(f"{name} of least effort: mean of {E.runs} runs, 95 % band", fontsize="small")
         axes[row, 1].set_title(f"{name}: paired difference from the optimum n (same noise)", fontsize="small")
 
 
@@ -177,17 +218,20 @@ def gershgorin_panels(fig: Any, arr: Any, name: str, units: str, titles: Sequenc
     titles : sequence of str
         One title per panel.
     """
+    from matplotlib.collections import LineCollection
+
     axes = fig.subplots(1, arr.size, squeeze=False)[0]
     th = np.linspace(0, 2 * np.pi, 64)
+    circle = np.stack([np.cos(th), np.sin(th)], axis=1)
     idx = np.unique(np.linspace(0, arr.omega.size - 1, 60).astype(int))
     for i, ax in enumerate(axes):
         g = arr.diagonal(i)
-        for t in idx:
-            r = arr.row_radius[t, i]
-            ax.plot(g[t].real + r * np.cos(th), g[t].imag + r * np.sin(th), color="C1", lw=0.5, alpha=0.6)
+        centres = np.stack([g[idx].real, g[idx].imag], axis=1)
+        circles = centres[:, None, :] + arr.row_radius[idx, i][:, None, None] * circle[None, :, :]
+        ax.add_collection(LineCollection(list(circles), colors="C1", linewidths=0.5, alpha=0.6,
+                                         label=f"row-{i + 1} Gershgorin bands"))
         e = f"{name}{i + 1}{i + 1}(jw)"
         ax.plot(g.real, g.imag, "C0", lw=1.3, label=e)
-        ax.plot([], [], color="C1", lw=0.8, label=f"row-{i + 1} Gershgorin bands")
         ax.plot([0], [0], "k+", ms=10, label="origin")
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.3)
@@ -236,23 +280,36 @@ def _effort_index(fig: Any, data: ReproductionData) -> None:
         ax.set_yscale("log")
         ax.set_xlabel("gain ratio n = k2 / k1 (dimensionless)")
         ax.set_ylabel("J(n) = (1 + n^2) |h|^2 (dimensionless)")
+        ax.set_title(title, fontsize="small")  # one curve, named by the y label: no legend
+
+
+def _output_panels(fig: Any, panels: Sequence[tuple[str, TimeResponse, str]], outputs: Sequence[str],
+                   shape: tuple[int, int], legend: str) -> None:
+    """One panel per (title, response, stepped input), one curve per output; the outputs have the same colours
+    in every panel, so one legend (in the first) names them."""
+    axes = fig.subplots(*shape, squeeze=False, sharex=True)
+    for ax, (title, resp, inp) in zip(axes.ravel(), panels, strict=True):
+        k = _thin(resp.time.size)
+        for out in outputs:
+            ax.plot(resp.time[k], resp.channel(out, inp)[k], lw=1.1, label=_NAMES.get(out, out))
         ax.set_title(title, fontsize="small")
-        ax.legend(["J(n)"], fontsize="x-small")
+        ax.set_ylabel(DEFLECTION, fontsize="small")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize="x-small", loc=legend)
+    time_axes(axes)
 
 
 def _open_loop(fig: Any, data: ReproductionData) -> None:
-    rows = [(f"{kind} model, step on {inp}", {"q1": data.open_loop[kind], "q2": data.open_loop[kind]}, inp)
-            for kind in ("full", "reduced") for inp in ("f[0]", "f[1]")]
-    axes = fig.subplots(2, 2, sharex=True, squeeze=False)
-    for ax, (title, curves, inp) in zip(axes.ravel(), rows, strict=True):
-        resp = next(iter(curves.values()))
-        for out, name in (("q[0]", "q1, leading edge"), ("q[1]", "q2, trailing edge")):
-            ax.plot(resp.time, resp.channel(out, inp), lw=1.0, label=name)
-        ax.set_title(title, fontsize="small")
-        ax.set_ylabel(DEFLECTION, fontsize="small")
-        ax.set_xlabel(_TIME)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small")
+    panels = [(f"{kind} model, step on {inp}", data.open_loop[kind], inp) for kind in ("full", "reduced")
+              for inp in ("f[0]", "f[1]")]
+    _output_panels(fig, panels, ["q[0]", "q[1]"], (2, 2), "upper right")
+
+
+def _uncompensated(fig: Any, data: ReproductionData) -> None:
+    panels = [("figure 7.3: inner loop, unit step on rbar", data.ch4_inner, "rbar"),
+              ("figure 7.4: dual loop with f = 0.5, unit step on r[0]", data.ch4_outer[0.5], "r[0]"),
+              ("figure 7.5: dual loop with f = 0, unit step on r[0]", data.ch4_outer[0.0], "r[0]")]
+    _output_panels(fig, panels, _Y, (3, 1), "lower right")
 
 
 def _by_speed(resp: dict[float, TimeResponse], speeds: Sequence[float] = SPEEDS) -> dict[str, TimeResponse]:
@@ -280,29 +337,30 @@ def thesis_figures(data: ReproductionData) -> dict[str, FigureSpec]:
         _spec("6.x", "Row dominance ratio against frequency: reduced, full and precompensated G0",
               lambda f: _dominance(f, d), (7.0, 4.0)),
         _spec("7.3-7.5", "Uncompensated loops at v = 0: inner loop (step on rbar), dual loop with f = 0.5 and "
-              "with f = 0 (step on r[0])", lambda f: step_panels(f, [
-                  ("7.3 inner loop, rbar step", {"inner loop": d.ch4_inner}, "rbar"),
-                  ("7.4 dual loop f = 0.5, r[0] step", {"f = 0.5": d.ch4_outer[0.5]}, "r[0]"),
-                  ("7.5 dual loop f = 0, r[0] step", {"f = 0": d.ch4_outer[0.0]}, "r[0]")], _Y), (9.0, 8.0)),
+              "with f = 0 (step on r[0]); both edges in each panel", lambda f: _uncompensated(f, d), (9.0, 7.2)),
         _spec("7.6", "Compensated inner loop, unit step on rbar, at 0 to 20 m/s (figures 7.6a-e)",
-              lambda f: step_panels(f, [("7.6a-e rbar step", _by_speed(d.ch5_inner), "rbar")], _Y), (9.0, 3.6)),
+              lambda f: step_panels(f, [("7.6a-e rbar step", _by_speed(d.ch5_inner), "rbar")], _Y,
+                                    legend="lower right"), (9.0, 3.6)),
         _spec("7.7", "Compensated dual loop (f = 0.55), unit steps on the references at 0 to 20 m/s "
               "(figures 7.7a-j)", lambda f: step_panels(f, [
                   ("7.7a,c,e,g,i r[0] step", _by_speed(d.ch5_steps), "r[0]"),
-                  ("7.7b,d,f,h,j r[1] step", _by_speed(d.ch5_steps), "r[1]")], _Y), (9.0, 6.2)),
+                  ("7.7b,d,f,h,j r[1] step", _by_speed(d.ch5_steps), "r[1]")], _Y, legend="lower right"),
+              (9.0, 6.2)),
         _spec("8.1", "Compensated dual loop, unit (1 %) steps on the output disturbances at 0 to 20 m/s "
               "(figures 8.1a-j)", lambda f: step_panels(f, [
                   ("8.1a,c,e,g,i delta[0] step", _by_speed(d.ch5_dist), "delta[0]"),
-                  ("8.1b,d,f,h,j delta[1] step", _by_speed(d.ch5_dist), "delta[1]")], _Y), (9.0, 6.2)),
+                  ("8.1b,d,f,h,j delta[1] step", _by_speed(d.ch5_dist), "delta[1]")], _Y, legend="upper right"),
+              (9.0, 6.2)),
         _spec("8.2", "Control energy under random disturbances for the gain ratios of figure 8.2 and the optimum: "
               "both measures (rows), absolute (left) and as paired differences from the optimum (right)",
               lambda f: _relative_panels(f, d), (10.0, 6.4)),
         _spec("9.1-9.2", "Nyquist-array closed loop, unit step on r[0], at 0 and 20 m/s", lambda f: step_panels(
-            f, [("9.1-9.2 r[0] step", _by_speed(d.na_steps, (0.0, 20.0)), "r[0]")], _Y), (9.0, 3.6)),
+            f, [("9.1-9.2 r[0] step", _by_speed(d.na_steps, (0.0, 20.0)), "r[0]")], _Y, legend="upper right"),
+              (9.0, 3.6)),
         _spec("9.3-9.4", "Nyquist-array closed loop, unit steps on the output disturbances at 0 and 20 m/s",
               lambda f: step_panels(f, [("9.3a/9.4a delta[0] step", _by_speed(d.na_dist, (0.0, 20.0)), "delta[0]"),
                                         ("9.3b/9.4b delta[1] step", _by_speed(d.na_dist, (0.0, 20.0)), "delta[1]")],
-                                    _Y), (9.0, 6.2)),
+                                    _Y, legend="upper right"), (9.0, 6.2)),
         _spec("9.5", "Control energy E_u under random disturbances: Nyquist array against least effort (log scale), "
               "with the relative width of the 95 % bands", lambda f: energy_panels(
                   f, {k: d.energy.results[k] for k in ("Nyquist array",
@@ -318,14 +376,14 @@ def tradeoff_figure(tradeoff: list[dict[str, float]], n_opt: float, minimisers: 
     def draw(fig: Any) -> None:
         ax1, ax2 = fig.subplots(1, 2)
         pts = sorted([t for t in tradeoff if t["n"] == n_opt and t["stable"]], key=lambda t: t["f"])
-        ax1.plot([t["suppression"] for t in pts], [t["energy"] for t in pts], "o-", ms=3, label=f"n = {n_opt:.4f}")
+        ax1.plot([t["suppression"] for t in pts], [t["energy"] for t in pts], "o-", ms=3)
         for t in pts[:: max(1, len(pts) // 5)]:
             ax1.annotate(f"f = {t['f']:g}", (t["suppression"], t["energy"]), fontsize="x-small",
                          textcoords="offset points", xytext=(4, -9))
         ax1.set_xlabel("mean steady-state suppression (%)")
         ax1.set_ylabel("mean E_u over 10 s (%^2 s)")
         ax1.set_yscale("log")
-        ax1.set_title("what suppression costs: the outer gain f", fontsize="small")
+        ax1.set_title(f"what suppression costs: the outer gain f (n = {n_opt:.4f})", fontsize="small")
         for f in sorted({t["f"] for t in tradeoff if t["n"] != n_opt}):
             p2 = sorted([t for t in tradeoff if t["f"] == f and t["stable"] and t["n"] != n_opt],
                         key=lambda t: t["n"])
@@ -338,7 +396,7 @@ def tradeoff_figure(tradeoff: list[dict[str, float]], n_opt: float, minimisers: 
         ax2.set_title("what n changes: the inner-loop energy", fontsize="small")
         for ax in (ax1, ax2):
             ax.grid(True, which="both", alpha=0.3)
-            ax.legend(fontsize="x-small")
+        ax2.legend(fontsize="x-small", loc="upper right")  # the curves peak in the middle (a singular n)
 
     return FigureSpec("B.1", "Least effort at v = 0: control energy against disturbance suppression across the "
                       "outer gain f, and the inner-loop energy across the gain ratio n", draw, (10.0, 4.2))

@@ -13,12 +13,10 @@ from typing import Any
 import numpy as np
 
 from .figures import FigureSpec
-from .plots import gershgorin_panels, root_locus_panels
+from .plots import gershgorin_panels, root_locus_panels, time_axes
 from .study import ModelStudy, vg_points
 
 __all__ = ["study_figures"]
-
-_T = "time (s)"
 
 
 def _speed(s: ModelStudy) -> str:
@@ -38,7 +36,8 @@ def _vg(fig: Any, s: ModelStudy) -> None:
             ax.scatter(v, y, s=3, color="C0" if row == 0 else "C1", label=name)
             ax.set_ylabel(lab, fontsize="x-small")
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize="x-small", loc="best", markerscale=3)
+        if row:  # the open loop against this design's closed loop (both columns alike); row 0 is its title
+            axes[row, 0].legend(fontsize="x-small", loc="best", markerscale=3)
         axes[row, 0].axhline(0.0, color="k", lw=0.8)
         axes[row, 0].set_ylim(max(-0.5, float(np.nanmin(z)) - 0.05), min(1.05, float(np.nanmax(z)) + 0.05))
         axes[row, 0].set_title(f"V-g: {name}", fontsize="small")
@@ -88,8 +87,8 @@ def _steps(fig: Any, s: ModelStudy) -> None:
             ax.set_title(f"{y} after a unit step on {inp}", fontsize="x-small")
             ax.set_ylabel(f"{y} ({s.settings.units.deflection})", fontsize="x-small")
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize="xx-small")
-            ax.set_xlabel(_T)
+    axes[0, 0].legend(fontsize="xx-small")  # every panel draws the designs in the same colours
+    time_axes(axes)
 
 
 def _force(fig: Any, s: ModelStudy) -> None:
@@ -106,11 +105,11 @@ def _force(fig: Any, s: ModelStudy) -> None:
             ax.axhline(lim, color="k", lw=1.2, label=f"force limit {lim:g}")
         ax.set_yscale("log")
         ax.set_ylim(bottom=max(1e-3, ax.get_ylim()[0]))
-        ax.set_xlabel(_T)
         ax.set_ylabel(f"|force| ({s.settings.units.force})", fontsize="small")
         ax.set_title(f"actuator forces after a unit step on {dl}", fontsize="small")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="xx-small", loc="best")
+    axes[0].legend(fontsize="xx-small", loc="best")  # the same curves in every panel
+    time_axes(axes[None, :])
 
 
 def _margins(fig: Any, s: ModelStudy) -> None:
@@ -119,11 +118,11 @@ def _margins(fig: Any, s: ModelStudy) -> None:
         for d in s.designs.values():
             ax.plot(d.margin_speeds, d.margins_vs_speed[where], "o-", ms=3, lw=1.0, label=d.label)
         ax.set_xlabel(_speed(s))
-        ax.set_ylabel("disk margin alpha = 1 / max sigma(S) (dimensionless)", fontsize="x-small")
         ax.set_title(f"at the plant {where}, up to each loop's flutter speed", fontsize="small")
         ax.set_ylim(0, 1.05)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small")
+    axes[0].set_ylabel("disk margin alpha = 1 / max sigma(S) (dimensionless)", fontsize="x-small")  # shared
+    axes[0].legend(fontsize="x-small")  # the same designs in both panels
 
 
 def _sweep(fig: Any, s: ModelStudy) -> None:
@@ -144,7 +143,7 @@ def _sweep(fig: Any, s: ModelStudy) -> None:
     for ax in (ax1, ax2):
         ax.set_xlabel(_speed(s))
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small")
+    ax2.legend(fontsize="x-small")  # the same designs in both panels
 
 
 def _rl_drawer(rl: Any) -> Callable[[Any], None]:

@@ -247,27 +247,20 @@ def _designs_alone(cases: Any, disturbance: DisturbanceModel, runs: int, seed: i
                    ) -> tuple[list[Verdict], BeyondData]:
     """What needs only the designs: the printed numbers' verdicts and the chapter beyond the thesis.
 
-    The LQG baseline computed here is the one the caller computes too (the same computation, so the same
-    numbers); its warnings are the caller's to report, so they are not recorded here.
+    ``cases`` None makes the thesis's designs here. The designs (if made here) and the LQG baseline are
+    the caller's too (the same computations, so the same numbers); their warnings are the caller's to
+    report, so they are not recorded here.
     """
-    from ..thesis.cases import lqg_baseline
+    from ..thesis.cases import lqg_baseline, thesis_cases
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
+        if cases is None:
+            cases = thesis_cases()
         lqg = lqg_baseline(cases.ch5, model=cases.model)
     verdicts = _verdicts(cases.model)
     scheduled = _scheduled(cases.model, cases.ch5, lqg)
     return verdicts, compute_beyond(cases, disturbance, lqg, runs=runs, seed=seed, scheduled=scheduled)
-
-
-def _preload() -> None:
-    """Import now what both this process and the forked one import later (scipy's solvers and their
-    dependencies, about 0.6 s), so that the forked process inherits it instead of importing it again."""
-    import scipy.linalg  # noqa: F401
-    import scipy.optimize  # noqa: F401
-    import scipy.special  # noqa: F401
-
-    from ..thesis import errata  # noqa: F401
 
 
 def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Callable[[str], None],
@@ -285,10 +278,11 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
     from ..thesis.cases import lqg_baseline, thesis_cases
 
     say("designs")
-    cases = thesis_cases()
-    _preload()
     dm = disturbance or DisturbanceModel()
-    side = ForkedCall(_designs_alone, cases, dm, max(50, runs // 8), seed, fork=workers > 1)
+    # Forked first: the designs are made there too (the same computation, so the same designs), on the
+    # core this process leaves idle while it makes its own.
+    side = ForkedCall(_designs_alone, None, dm, max(50, runs // 8), seed, fork=workers > 1)
+    cases = thesis_cases()
     drawing: Rendering | None = None
     rest: Rendering | None = None
     try:

@@ -157,17 +157,35 @@ def char_poly(den: np.ndarray, x: float, b0: float) -> np.ndarray:
     return np.polyadd(den, b0 * np.array([1.0, x]))
 
 
+def _roots_of_all(den: np.ndarray, x: float, gains: np.ndarray) -> list[np.ndarray]:
+    """``np.roots(char_poly(den, x, g))`` for every gain, with the eigenvalues of all the companion
+    matrices in one call (the same matrices, so the same roots, as one ``np.roots`` per gain)."""
+    polys = [char_poly(den, x, g) for g in gains]
+    n = len(polys[0]) if polys else 0
+    plain = n > 1 and all(len(p) == n and p[0] != 0 and p[-1] != 0 for p in polys)
+    if not plain:  # leading or trailing zeros: np.roots' own handling
+        return [np.roots(p) for p in polys]
+    A = np.zeros((len(polys), n - 1, n - 1))
+    idx = np.arange(n - 2)
+    A[:, idx + 1, idx] = 1.0  # ones below the diagonal, as np.roots builds it
+    for k, p in enumerate(polys):
+        A[k, 0, :] = -p[1:] / p[0]
+    w = np.linalg.eigvals(A)
+    # np.roots gives real roots when a matrix's eigenvalues are all real
+    return [wk.real if not np.any(wk.imag) else wk for wk in w]
+
+
 def _track(den: np.ndarray, x: float, gains: np.ndarray) -> np.ndarray:
     prev = np.roots(den)
     out = np.empty((gains.size, prev.size), dtype=complex)
-    for i, g in enumerate(gains):
-        r = np.roots(char_poly(den, x, g))
-        # assign each previous root its nearest new root (greedy, unique)
+    for i, r in enumerate(_roots_of_all(den, x, gains)):
+        # assign each previous root its nearest new root (greedy, unique; the first of equal distances)
         order = np.empty(prev.size, dtype=int)
         free = list(range(r.size))
-        for j in np.argsort(-np.abs(prev.imag)):
-            d = [abs(r[f] - prev[j]) for f in free]
-            order[j] = free.pop(int(np.argmin(d)))
+        dist = np.abs(r[None, :] - prev[:, None]).tolist()
+        for j in np.argsort(-np.abs(prev.imag)).tolist():
+            row = dist[j]
+            order[j] = free.pop(min(range(len(free)), key=lambda k: row[free[k]]))
         prev = r[order]
         out[i] = prev
     return out

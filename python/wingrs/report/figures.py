@@ -238,6 +238,18 @@ def missing_labels(fig: Any) -> list[str]:
 
 _SPECS: Sequence[FigureSpec] = ()
 
+#: How much lower the drawing workers run than the caller (``os.nice``): what the caller computes
+#: meanwhile is what the rest waits for, and the workers take the CPU it leaves.
+NICE = 10
+
+
+def _lower_priority() -> None:
+    if NICE and hasattr(os, "nice"):
+        try:
+            os.nice(NICE)
+        except OSError:  # not permitted: the same priority then
+            pass
+
 
 def _render_index(i: int) -> bytes:
     return render_png(_SPECS[i])
@@ -272,7 +284,7 @@ class Rendering:
         self._order = sorted(range(len(self.specs)), key=lambda i: -self.specs[i].size[0] * self.specs[i].size[1])
         _SPECS = self.specs
         try:
-            self._pool = mp.get_context("fork").Pool(min(workers, len(self.specs)))
+            self._pool = mp.get_context("fork").Pool(min(workers, len(self.specs)), initializer=_lower_priority)
         finally:
             _SPECS = ()
         self._async = self._pool.map_async(_render_index, self._order, chunksize=1)

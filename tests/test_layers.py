@@ -17,6 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent / "python" / "wingrs"
 #: The top-level module or subpackage of wingrs -> its layer (0 lowest).
 LAYERS = {
     "_core": 0, "errors": 0, "_validation": 0, "_equality": 0, "_warnings": 0, "plotting": 0, "_progress": 0,
+    "_blas": 0,
     "poly": 1, "lti": 1,
     "model": 2, "modelfile": 2, "modeltoml": 2, "modelforms": 2, "modelmeta": 2, "gustinput": 2, "lags": 2,
     "stability": 2, "verdict": 2, "aero": 2,

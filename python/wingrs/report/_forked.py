@@ -34,6 +34,9 @@ def _message(w: warnings.WarningMessage) -> Any:
 
 
 def _child(conn: Any, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the caller's to handle: it stops this process
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:

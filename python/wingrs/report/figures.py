@@ -243,7 +243,11 @@ _SPECS: Sequence[FigureSpec] = ()
 NICE = 10
 
 
-def _lower_priority() -> None:
+def _worker_start() -> None:
+    """A drawing worker: Ctrl-C is the caller's to handle (it stops the workers), and a lower priority."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     if NICE and hasattr(os, "nice"):
         try:
             os.nice(NICE)
@@ -284,7 +288,7 @@ class Rendering:
         self._order = sorted(range(len(self.specs)), key=lambda i: -self.specs[i].size[0] * self.specs[i].size[1])
         _SPECS = self.specs
         try:
-            self._pool = mp.get_context("fork").Pool(min(workers, len(self.specs)), initializer=_lower_priority)
+            self._pool = mp.get_context("fork").Pool(min(workers, len(self.specs)), initializer=_worker_start)
         finally:
             _SPECS = ()
         self._async = self._pool.map_async(_render_index, self._order, chunksize=1)

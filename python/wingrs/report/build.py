@@ -243,13 +243,13 @@ def _scheduled(model: WingModel, ch5: Any, lqg: Any) -> dict[str, Any]:
     return scheduled_flutter(model, ch5, lqg)
 
 
-def _designs_alone(cases: Any, disturbance: DisturbanceModel, runs: int, seed: int
+def _designs_alone(cases: Any, disturbance: DisturbanceModel, runs: int, seed: int, lqg: Any = None
                    ) -> tuple[list[Verdict], BeyondData]:
     """What needs only the designs: the printed numbers' verdicts and the chapter beyond the thesis.
 
-    ``cases`` None makes the thesis's designs here. The designs (if made here) and the LQG baseline are
-    the caller's too (the same computations, so the same numbers); their warnings are the caller's to
-    report, so they are not recorded here.
+    ``cases`` and ``lqg`` None make the thesis's designs and the LQG baseline here (in a forked
+    process: they are the caller's too, the same computations, so the same numbers); their warnings
+    are the caller's to report, so they are not recorded here.
     """
     from ..thesis.cases import lqg_baseline, thesis_cases
 
@@ -257,7 +257,8 @@ def _designs_alone(cases: Any, disturbance: DisturbanceModel, runs: int, seed: i
         warnings.simplefilter("ignore")
         if cases is None:
             cases = thesis_cases()
-        lqg = lqg_baseline(cases.ch5, model=cases.model)
+        if lqg is None:
+            lqg = lqg_baseline(cases.ch5, model=cases.model)
     verdicts = _verdicts(cases.model)
     scheduled = _scheduled(cases.model, cases.ch5, lqg)
     return verdicts, compute_beyond(cases, disturbance, lqg, runs=runs, seed=seed, scheduled=scheduled)
@@ -279,9 +280,10 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
 
     say("designs")
     dm = disturbance or DisturbanceModel()
+    side_runs = max(50, runs // 8)
     # Forked first: the designs are made there too (the same computation, so the same designs), on the
-    # core this process leaves idle while it makes its own.
-    side = ForkedCall(_designs_alone, None, dm, max(50, runs // 8), seed, fork=workers > 1)
+    # core this process leaves idle while it makes its own. With one worker it is computed here, below.
+    side = ForkedCall(_designs_alone, None, dm, side_runs, seed) if workers > 1 else None
     cases = thesis_cases()
     drawing: Rendering | None = None
     rest: Rendering | None = None
@@ -298,14 +300,15 @@ def _compute(runs: int, seed: int, disturbance: DisturbanceModel | None, say: Ca
         studied = study_figures(study)
         # The study's figures start drawing now, in forked workers too, while the rest is computed.
         rest = Rendering(list(studied.values()), workers if workers > 1 else 0)
-        verdicts, beyond = side.get()
+        verdicts, beyond = side.get() if side is not None else _designs_alone(cases, dm, side_runs, seed, lqg)
         J = data.cases.ch5.J
         minimisers = [float(x) for x in getattr(J, "minimisers", [])]
         last = {"B.1": tradeoff_figure(beyond.tradeoff, data.cases.ch5.n, minimisers)}
         say("figures and report")
         final = Rendering(list(last.values()), 1 if workers > 1 else 0)  # drawn while the document is built
     except BaseException:  # an error or Ctrl-C: no process is left behind
-        side.close()
+        if side is not None:
+            side.close()
         for rendering in (drawing, rest):
             if rendering is not None:
                 rendering.close()

@@ -69,6 +69,7 @@ def test_groups_survive_pickling_and_compare():
     ({"a": []}, r"`energy_groups\['a'\]` names no output"),
     ({"a": ["nope"]}, r"energy_groups\['a'\]"),
     ({"a": [7]}, r"energy_groups\['a'\]"),
+    ({"a": [float("nan")]}, r"`energy_groups\['a'\]`: an output is an index or a name; got nan"),
 ])
 def test_bad_groups_are_refused_naming_the_argument(groups, match):
     sys = _random_system(4, 3, 1, 2, False)

@@ -306,7 +306,8 @@ def label_index(labels: Sequence[str], key: Any, name: str, kind: str) -> int:
             return list(labels).index(key)
         except ValueError:
             raise InputError(f"`{name}`: no {kind} named {key!r}; the {kind}s are {list(labels)}") from None
-    raise InputError(f"`{name}`: a {kind} is an index or a name; got {key!r}")
+    article = "an" if kind[:1] in "aeiou" else "a"
+    raise InputError(f"`{name}`: {article} {kind} is an index or a name; got {key!r}")
 
 
 def select(labels: Sequence[str], which: Any, name: str, kind: str) -> list[int]:

@@ -1,7 +1,7 @@
 """The package's layering: no module imports from a layer above its own, and no import cycle between packages.
 
-The layers are the architecture's (docs/architecture.md, issue 12), lowest first. Every import is
-counted, at module level or inside a function (a lazy import is still a dependency), except those
+The layers are ``wingrs._layers.LAYERS`` (the one table; docs/architecture.md prints it), lowest first.
+Every import is counted, at module level or inside a function (a lazy import is still a dependency), except those
 under ``if TYPE_CHECKING:`` (annotations only). Parsed with ``ast``; nothing is imported.
 """
 
@@ -12,24 +12,12 @@ from pathlib import Path
 
 import pytest
 
+from wingrs import _layers
+
 ROOT = Path(__file__).resolve().parent.parent / "python" / "wingrs"
 
-#: The top-level module or subpackage of wingrs -> its layer (0 lowest).
-LAYERS = {
-    "_core": 0, "errors": 0, "_validation": 0, "_equality": 0, "_warnings": 0, "plotting": 0, "_progress": 0,
-    "_blas": 0,
-    "poly": 1, "lti": 1,
-    "model": 2, "modelfile": 2, "modeltoml": 2, "modelforms": 2, "modelmeta": 2, "gustinput": 2, "lags": 2,
-    "stability": 2, "verdict": 2, "aero": 2,
-    "models": 3,
-    "closedloop": 4,
-    "simulate": 5, "metrics": 5,
-    "design": 6,
-    "analysis": 7, "sweep": 7,
-    "thesis": 8,
-    "report": 9,
-    "bench": 10, "bench_peers": 10, "_numba_rk4": 10, "cli": 10, "__main__": 10,
-}
+#: The top-level module or subpackage of wingrs -> its layer (0 lowest): the package's one table.
+LAYERS = {unit.rstrip("/"): i for i, layer in enumerate(_layers.LAYERS) for unit in layer.units}
 TOP = "__init__"  # the package's exports: above every layer
 
 
@@ -190,7 +178,76 @@ def test_the_cycle_finder_finds_cycles():
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))
-def test_every_module_says_what_it_may_import_or_holds(name):
-    """Every module opens with a docstring (what it holds and what it may import)."""
+def test_every_module_says_what_it_holds(name):
+    """Every module opens with a docstring saying what it holds (what it may import is the layer table's)."""
     tree = ast.parse(MODULES[name].read_text())
     assert ast.get_docstring(tree), f"{name} has no module docstring"
+
+
+def _packages() -> set[str]:
+    return {p.name for p in ROOT.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+
+
+def test_the_table_marks_every_package_and_only_packages():
+    listed = {u for layer in _layers.LAYERS for u in layer.units}
+    assert {u.rstrip("/") for u in listed if u.endswith("/")} == _packages()
+
+
+def test_no_planned_unit_is_built_yet():
+    built = {_unit(m) for m in MODULES}
+    done = sorted(u for u in _layers.PLANNED if u.rstrip("/") in built)
+    assert not done, f"built, so list them under their layer in wingrs/_layers.py (no longer PLANNED): {done}"
+    names = [layer.name for layer in _layers.LAYERS]
+    assert all(name in names for name, _ in _layers.PLANNED.values())
+
+
+def test_layer_of_reads_the_table():
+    assert _layers.layer_of("design") == _layers.layer_of("design/") == LAYERS["design"]
+    assert _layers.layer_of("_core") == 0
+    with pytest.raises(KeyError):
+        _layers.layer_of("no such unit")
+
+
+DOC = ROOT.parent.parent / "docs" / "architecture.md"
+
+
+def test_the_architecture_doc_prints_the_table():
+    """docs/architecture.md holds the table wingrs._layers renders (``python -m wingrs._layers``)."""
+    text = DOC.read_text()
+    start = text.index("| layer | name |")
+    end = text.index("\n\n", start)
+    assert text[start:end] == _layers.markdown_table(), \
+        "docs/architecture.md's layer table differs from wingrs._layers: paste `python -m wingrs._layers` there"
+
+
+RUST = ROOT.parent.parent / "rust" / "src"
+
+
+def _rust_uses(crate: str) -> set[str]:
+    """Files of rust/src that name the crate (``use pyo3::...``, ``pyo3::types::...``, ``#[pyfunction]`` via pyo3)."""
+    out = set()
+    for path in sorted(RUST.rglob("*.rs")):
+        code = "\n".join(line.split("//")[0] for line in path.read_text().splitlines())
+        if f"{crate}::" in code or f"use {crate};" in code or f"extern crate {crate}" in code:
+            out.add(path.relative_to(RUST).as_posix())
+    return out
+
+
+@pytest.mark.parametrize("crate", sorted(_layers.RUST_CRATES))
+def test_rust_crates_stay_where_the_table_allows(crate):
+    allowed = _layers.RUST_CRATES[crate]
+    stray = sorted(f for f in _rust_uses(crate) if not any(f == a or (a.endswith("/") and f.startswith(a))
+                                                           for a in allowed))
+    assert not stray, f"{crate} used outside {allowed}: {stray}"
+
+
+def test_the_rust_check_sees_the_bindings():
+    assert "py/sim.rs" in _rust_uses("pyo3") and "sim/engine.rs" in _rust_uses("rayon")
+    assert "poly.rs" not in _rust_uses("pyo3")
+
+
+def test_no_rust_numerics_reach_into_the_bindings():
+    stray = sorted(p.relative_to(RUST).as_posix() for p in RUST.rglob("*.rs")
+                   if not p.relative_to(RUST).as_posix().startswith("py/") and p.name != "lib.rs"
+                   and "crate::py" in p.read_text())
+    assert not stray, f"numerics modules that use the bindings: {stray}"

@@ -5,7 +5,6 @@ problems (tens of states): Riccati equations, eigenvalues, triangular solves. A 
 OpenBLAS hands each of them to its threads and waits for them, which costs more than it saves:
 on a 2-core machine a 20 x 20 triangular solve took 0.04 ms on one thread and 0.5 ms on two,
 and a 10-state Riccati solve 1.9 ms against 16 ms. The engine's own threads are not affected.
-May import: threadpoolctl (lazily).
 """
 
 from __future__ import annotations

@@ -6,7 +6,6 @@ their attributes), and :class:`ValueEquality`, a base class whose ``__eq__`` use
 Dataclasses with array fields derive from it and pass ``eq=False`` to ``@dataclass`` (the
 generated ``__eq__`` compares tuples of arrays, which raises). Such objects are not
 hashable (their fields are mutable arrays).
-May import: numpy and the standard library only (lowest layer).
 """
 
 from __future__ import annotations

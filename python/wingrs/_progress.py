@@ -5,7 +5,7 @@ Holds: :func:`is_terminal`, :func:`wants_bar` (the one rule: ``progress=True`` a
 lazily) and :class:`Stages`, the progress of a job made of named stages (a report): one ``logging``
 line per stage on the logger it is given (INFO; DEBUG while a bar shows the stage), and a bar
 counting the stages when :func:`wants_bar`. The library never prints; the command line decides
-where the log goes (``--quiet``, ``--verbose``). May import: the standard library, tqdm (lazily).
+where the log goes (``--quiet``, ``--verbose``).
 """
 
 from __future__ import annotations

@@ -2,7 +2,6 @@
 
 Holds: :func:`warn_user`, which issues a warning attributed to the first stack frame outside
 the wingrs package (so the warning names the user's call however deep in wingrs it arose).
-May import: the standard library only (lowest layer).
 """
 
 from __future__ import annotations

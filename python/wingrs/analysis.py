@@ -11,8 +11,6 @@ model unless ``reduced=True``.
 Holds: :func:`loop_builder` (a design or a callable as ``v -> closed loop``),
 :func:`closed_loop_flutter`, :func:`closed_loop_poles`, :class:`Mode`,
 :func:`modal_analysis` and :func:`hidden_modes`.
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs.closedloop``, ``wingrs.errors``,
-``wingrs.lti``, ``wingrs.model``, ``wingrs.stability``.
 """
 
 from __future__ import annotations

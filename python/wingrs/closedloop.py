@@ -25,8 +25,6 @@ Holds: :class:`Compensator`,
 :class:`StaticController`, :class:`DynamicController`, :class:`ClosedLoop`, the structure
 builders and :func:`close_loop`. Every object here compares equal by value (arrays included)
 and pickles.
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.errors``,
-``wingrs.lti``, ``wingrs.poly``, ``wingrs.stability`` (the axis tolerance), ``wingrs.verdict``.
 """
 
 from __future__ import annotations

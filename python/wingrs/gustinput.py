@@ -17,7 +17,6 @@ below ``aero``, beside :class:`wingrs.WingModel`, which carries it).
 
 Holds: :class:`GustInput`, :func:`as_gust` (the one validation site of a model's ``gust``),
 :func:`gust_to_dict` (the model-file form), :data:`GUST_FORMS`, :data:`GUST_FIELDS`.
-May import: ``_validation``, ``errors``.
 """
 
 from __future__ import annotations

@@ -17,7 +17,6 @@ minimum-state fit or a typical section, then costs one state instead of ``m``.
 
 Holds: :class:`AeroLag`, :func:`as_lags` (the one validation site of ``lags`` and
 ``reference_length``), :func:`lag_to_dict` and :func:`lag_from_fields` (the model-file form).
-May import: ``_validation``, ``errors``.
 """
 
 from __future__ import annotations

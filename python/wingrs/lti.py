@@ -2,7 +2,7 @@
 and a real state-space realisation, each convertible to python-control and scipy.
 
 Holds: :class:`TransferMatrix`, :class:`StateSpace` (both comparable and picklable),
-:func:`damping`. May import: ``_core``, ``_equality``, ``_validation``, ``errors``, ``poly``.
+:func:`damping`.
 """
 
 from __future__ import annotations

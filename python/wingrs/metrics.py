@@ -6,7 +6,6 @@ spares the report the import of python-control and scipy.signal (about 2 s), and
 checks it against ``control.step_info``. A rise never completed within the record gives
 a NaN rise time instead of python-control's IndexError. :func:`suppression` is the metric
 python-control does not have.
-May import: numpy, ``wingrs.errors``.
 """
 
 from __future__ import annotations

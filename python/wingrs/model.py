@@ -10,8 +10,6 @@ leading block of the inverse of the lag pencil with lags (both exact polynomial 
 
 Holds: :class:`WingModel` (matrices, the names and units that describe them, its
 evaluations and stability scans, pickling and file I/O through ``modelfile``).
-May import: ``_core``, ``_validation``, ``errors``, ``poly``, ``lti``, ``stability``, ``modelfile``,
-``modelmeta``, ``lags``, ``modelforms``, ``gustinput``.
 """
 
 from __future__ import annotations

@@ -6,8 +6,6 @@ share. Model files are data, never code: TOML is parsed by ``tomllib`` (``tomli`
 Python 3.11), ``.npz`` archives are opened member by member with ``allow_pickle=False``
 after their declared sizes are checked, and nothing read is ever evaluated.
 
-May import: ``errors``, ``_validation``. (``model`` imports this module, not the reverse.)
-
 The schema (TOML shown; the dict and the ``.npz`` metadata use the same names)::
 
     version = 1                      # optional; the format version

@@ -22,8 +22,6 @@ exact form above: ``G_r(s) = (N_0 + N_1 s) / Delta(s)`` with ``N(s) = [adj P]_(m
 order at ``s = 0`` (``G - G_r = O(s^2)``). At ``v = 0`` the lag roots are at ``s = 0``, ``N``
 and ``Delta`` share the factor ``s^(sum r_j)`` and ``N_0 = N_1 = 0``: the reduced lag model is
 undefined there and refused.
-
-May import: ``_core``, ``_validation``, ``errors``, ``lags``, ``lti``, ``poly``.
 """
 
 from __future__ import annotations

@@ -2,7 +2,6 @@
 
 Holds: :func:`describe`, the one place the metadata keyword arguments of
 :class:`wingrs.WingModel` (and so the fields of a model file) are validated.
-May import: ``_validation``, ``errors``.
 """
 
 from __future__ import annotations

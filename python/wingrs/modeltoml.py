@@ -3,7 +3,7 @@
 Holds: :func:`toml_str` (a basic string with every control character escaped), :func:`toml_float`
 (``repr``: the shortest text that reads back to the same float; non-finite values refused) and
 :func:`toml_matrix` (a list of rows, or ``0`` for an all-zero matrix), used by
-:func:`wingrs.modelfile.to_toml`. May import: numpy, ``errors``.
+:func:`wingrs.modelfile.to_toml`.
 """
 
 from __future__ import annotations

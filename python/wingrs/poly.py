@@ -1,7 +1,6 @@
 """Polynomial matrices, computed by the Rust core.
 
 Holds: :class:`PolyMatrix` (comparable, picklable) and polynomial text helpers.
-May import: ``_core``, ``_equality``, ``_validation``, ``errors``.
 
 Coefficients are ordered highest power first, as in :func:`numpy.polyval` and
 python-control. A polynomial matrix with entries of degree ``d`` is an array of

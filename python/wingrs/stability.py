@@ -3,8 +3,7 @@ and the open-loop analysis.
 
 Holds :class:`StabilityScans` (the scan methods of :class:`wingrs.WingModel`, which run in
 the Rust core, ``rust/src/model/scan.rs``) and plain result objects (comparable, picklable,
-JSON-ready through ``to_dict``). May import: ``_equality``, ``_validation``, ``errors``, ``lti``, ``poly``,
-``plotting`` (lazily); not ``model`` (the model class derives from :class:`StabilityScans`).
+JSON-ready through ``to_dict``).
 """
 
 from __future__ import annotations

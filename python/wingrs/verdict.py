@@ -10,7 +10,6 @@ structure, a lag state at ``v = 0``) or ``"unstable"``. A pole whose modulus is 
 zero eigenvalue), so on the axis.
 
 Holds: :data:`VERDICTS`, :func:`axis_distances`, :func:`axis_margin`, :func:`stability_verdict`.
-May import: numpy, ``wingrs.errors``, ``wingrs.stability`` (the tolerance and its check).
 """
 
 from __future__ import annotations

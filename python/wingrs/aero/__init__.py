@@ -9,10 +9,6 @@
 * :mod:`wingrs.aero.pk` -- the p-k and k (V-g) methods and the state-space flutter diagram;
 * :mod:`wingrs.aero.gust` -- Dryden and von Karman vertical-gust shaping filters, the gust loads
   of a model's gust input (:func:`gust_loads`) and their coupling to a plant or a closed loop.
-
-Layer: the model layer (beside :mod:`wingrs.model`). May import: ``_validation``,
-``_equality``, ``errors``, ``gustinput``, ``lags``, ``lti``, ``model``, ``modelmeta``, ``stability``; not
-``models`` or anything above.
 """
 
 from __future__ import annotations

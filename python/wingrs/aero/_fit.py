@@ -6,7 +6,6 @@ ik / (ik + beta_j)`` with real coefficients: linear in the coefficients for give
 minimised over ``log beta`` by ``scipy.optimize.least_squares``).
 
 Holds: :func:`lag_basis`, :func:`linear_fit`, :func:`optimise_roots`, :func:`entry_errors`.
-May import: numpy, scipy.
 """
 
 from __future__ import annotations

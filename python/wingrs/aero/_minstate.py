@@ -6,7 +6,7 @@ for fixed ``E`` every row of ``[Q_t, D]`` is a linear least-squares problem, for
 every column of ``[Q_t, E]``; the two alternate until the residual stops falling, and the
 ``beta`` are refined by variable projection over that alternation.
 
-Holds: :func:`fit_minimum_state`. May import: numpy, scipy, ``wingrs.aero._fit``.
+Holds: :func:`fit_minimum_state`.
 """
 
 from __future__ import annotations

@@ -10,7 +10,6 @@ the frequency form of a :class:`wingrs.WingModel`, whose aerodynamic terms are
 ``Q(p) = -(B p / b + C + sum_j D_j p / (p + beta_j))`` at ``p = i k``.
 
 Holds: :class:`FrequencyModel`, :class:`WingModelForces`.
-May import: numpy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.model``, ``wingrs.modelmeta``.
 """
 
 from __future__ import annotations

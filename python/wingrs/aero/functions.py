@@ -13,7 +13,6 @@
   with any number of lags (``C(0) = 1`` exactly), the form of :data:`JONES`.
 
 Holds those and :class:`LagApproximation` (the ``(A_j, beta_j)`` pairs of such a form).
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.aero._fit``.
 """
 
 from __future__ import annotations

@@ -34,8 +34,6 @@ Kussner's approximation, :data:`wingrs.aero.KUSSNER`), are the state space of a 
 
 Holds: :func:`dryden`, :func:`von_karman`, :func:`gust_psd`, :func:`gust_loads`, :func:`with_gust`,
 :func:`white_noise_std`, :data:`GUST_SPECTRA`, :data:`GUST_FORMS` (defined in ``wingrs.gustinput``).
-May import: numpy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.gustinput``, ``wingrs.lti``,
-``wingrs.aero.functions``.
 """
 
 from __future__ import annotations

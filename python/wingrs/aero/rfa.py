@@ -16,8 +16,6 @@ dynamic pressure ``q_inf = dynamic_pressure * v^2`` (``rho / 2`` in SI units, 1 
 nondimensional model whose ``Q`` already holds the factor).
 
 Holds: :func:`fit_rfa`, :class:`RationalAero`.
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.errors``,
-``wingrs.lags``, ``wingrs.model``, ``wingrs.aero._fit``.
 """
 
 from __future__ import annotations

@@ -2,8 +2,7 @@
 
 Holds: the parser, the dispatch and the last line of defence that turns any
 wingrs error into one line on stderr and exit status 2, and Ctrl-C into status
-130. May import: the subcommand modules of this package (each imports the
-library lazily, so ``wingrs --help`` is fast).
+130.
 """
 
 from __future__ import annotations

@@ -5,7 +5,6 @@ flag), :func:`add_model_arguments` / :func:`load_model` (``--model FILE`` or ``-
 loading is this one call), :func:`add_design_arguments` / :func:`build_design` (the
 least-effort and Nyquist-array choices), and :func:`check_output` (an output path checked
 before any long work).
-May import: the standard library at import time; ``wingrs`` lazily inside functions.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """What every subcommand shares: error reporting and exit codes.
 
 Holds: the exit codes and the one place that turns a user's mistake into one line
-on stderr. May import: ``wingrs.errors`` only.
+on stderr.
 """
 
 from __future__ import annotations

@@ -1,7 +1,6 @@
 """``wingrs analyze``: the open-loop picture of a wing model (a user's file, or the thesis wing when asked).
 
-``--model FILE`` or ``--thesis`` is required: nothing falls back to the thesis wing unasked.
-May import: ``wingrs.model``, ``wingrs.gustinput``, ``wingrs.thesis`` (lazily), ``wingrs.cli._args``. A model's
+``--model FILE`` or ``--thesis`` is required: nothing falls back to the thesis wing unasked. A model's
 gust input is printed with it.
 """
 

@@ -1,7 +1,6 @@
 """``wingrs design``: a least-effort or Nyquist-array design on a wing model, printed or written as JSON.
 
-Holds: the subcommand's parser and :func:`run`. May import: ``._args``, ``._common``; the
-library lazily.
+Holds: the subcommand's parser and :func:`run`.
 """
 
 from __future__ import annotations

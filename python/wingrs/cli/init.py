@@ -1,7 +1,6 @@
 """``wingrs init``: write a commented model-file template that a user edits.
 
-Holds: the template text and the subcommand. May import: ``wingrs.models``, ``wingrs.modelfile``,
-``wingrs.model``, ``wingrs.errors`` (lazily).
+Holds: the template text and the subcommand.
 """
 
 from __future__ import annotations

@@ -3,8 +3,7 @@
 Holds: the subcommand's arguments and their checks (before any long work: exit 2 with one
 line for a bad ``--runs``, ``--format``, output path or model). ``--model thesis`` is the
 thesis wing; a file needs ``WingModel.from_file``; a model's gust input (the ``[gust]`` table) becomes
-the report's turbulence comparison. May import: ``wingrs.report`` and
-``wingrs.model`` (lazily) and ``wingrs.cli._common``.
+the report's turbulence comparison.
 """
 
 from __future__ import annotations

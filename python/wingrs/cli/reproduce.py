@@ -1,8 +1,7 @@
 """``wingrs reproduce``: the thesis reproduction report.
 
 Holds: the subcommand's arguments and their checks (all before any long work: a bad
-``--runs``, ``--format`` or output path exits 2 with one line). May import:
-``wingrs.report`` (lazily) and ``wingrs.cli._common``.
+``--runs``, ``--format`` or output path exits 2 with one line).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """``wingrs sweep``: a Monte Carlo sweep of designs x speeds on a wing model, written as CSV or Parquet.
 
 Holds: the subcommand's parser, the checks made before any work (flags, output path, Dask
-scheduler) and :func:`run`. May import: ``._args``, ``._common``; the library lazily.
+scheduler) and :func:`run`.
 """
 
 from __future__ import annotations

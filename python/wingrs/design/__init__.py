@@ -5,8 +5,6 @@ gains, the design), ``notch`` (the compensator and the filter-coefficient order)
 ``circuit`` (the active filter), ``nyquist`` (package: array, theorems, design), ``lqg``
 (the LQG baseline) and ``stability`` (a design's verdicts on its design plant and on the
 full plant).
-May import: the layers below it (errors, _validation, _equality, poly, lti, model,
-closedloop); never ``wingrs.thesis`` or anything above.
 """
 
 from .circuit import (

@@ -3,8 +3,6 @@
 Holds: :func:`design_plant` (a design's wing model at a speed, full or reduced),
 :func:`design_speed` (the speed argument of a design function, defaulting to the model's) and
 :class:`ClosesAroundModel` (the ``closed_loop`` method of designs with one control law).
-May import: ``wingrs._validation``, ``wingrs.closedloop``, ``wingrs.errors``, ``wingrs.lti``,
-``wingrs.model``.
 """
 
 from __future__ import annotations

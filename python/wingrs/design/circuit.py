@@ -19,8 +19,6 @@ transfer function reads (:class:`~wingrs.design.notch.FilterCoefficients`), and
 
 Holds: :class:`ActiveFilter`, :func:`synthesize_filter`, :func:`filter_response` (the nodal
 solve), :class:`RoundedFilter`, :func:`round_filter` and the preferred-number series.
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.errors``,
-``wingrs.design.notch`` (for :class:`FilterCoefficients`).
 """
 
 from __future__ import annotations

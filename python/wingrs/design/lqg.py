@@ -13,9 +13,6 @@ with least effort fair.
 
 Holds: :class:`LqgDesign`, :func:`lqg_design`, :func:`lqg_for_suppression` and
 :func:`dc_suppression`.
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs._equality``,
-``wingrs.closedloop``, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.model``,
-``wingrs.design._plant``, ``wingrs.design.stability``.
 """
 
 from __future__ import annotations

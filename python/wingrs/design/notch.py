@@ -4,8 +4,6 @@ Holds: :class:`FilterCoefficients` (the one order of a second-order filter's coe
 used everywhere: numerator first, ``(b1, b2, a1, a2)`` for
 ``C(s) = (s^2 + b1 s + b2) / (s^2 + a1 s + a2)``), :class:`NotchDesign`,
 :func:`notch_compensator`, :func:`compensated_plant` and :func:`least_damped_pair`.
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.closedloop``,
-``wingrs.errors``, ``wingrs.lti``, ``wingrs.model``, ``wingrs.design._plant``.
 """
 
 from __future__ import annotations

@@ -3,7 +3,6 @@
 Holds: :class:`LoopStability` (one plant's verdict and worst pole), :class:`DesignStability`
 (both verdicts, as every design object reports them) and :func:`assess_stability`, which
 builds it and warns with :class:`~wingrs.errors.DesignWarning` when the two disagree.
-May import: numpy, ``wingrs._equality``, ``wingrs._warnings``, ``wingrs.closedloop``, ``wingrs.errors``.
 
 Each verdict is :func:`wingrs.verdict.stability_verdict` (``"stable"``, ``"marginal"`` or
 ``"unstable"``, with the model layer's axis tolerance): an undamped loop whose poles lie on the

@@ -11,7 +11,7 @@
 * :func:`nlevp_wing`: the 3 x 3 ``wing`` problem of the NLEVP collection (Frazer, Duncan
   & Collar).
 
-The thesis wing is :func:`wingrs.thesis.wing`. May import: ``model``, ``aero`` and below.
+The thesis wing is :func:`wingrs.thesis.wing`.
 """
 
 from __future__ import annotations

@@ -11,7 +11,6 @@ edge: ``Psi(p) = 0.5 * 0.13 / (p + 0.13) + 0.5 / (p + 1)``; or ``Psi = 1`` (quas
 ``kussner=False``). The noncirculatory gust terms are left out (as in Kussner's function).
 
 Holds: :func:`section_gust`, :func:`section_gust_si`, :func:`section_gust_force`, :func:`section_gust_force_si`.
-May import: ``lti``, ``aero``, ``_validation``, ``errors``.
 """
 
 from __future__ import annotations

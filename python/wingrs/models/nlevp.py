@@ -8,7 +8,7 @@ Press, 1938 (the oscillations of a wing in an airstream); also in P. Lancaster,
 *Lambda-Matrices and Vibrating Systems*, 1966. Its eigenvalues are
 ``-0.918 +- 1.761i``, ``-0.885 +- 8.442i`` and ``0.0947 +- 2.523i`` (one pair unstable).
 
-Holds: :func:`nlevp_wing`. May import: ``model``.
+Holds: :func:`nlevp_wing`.
 """
 
 from __future__ import annotations

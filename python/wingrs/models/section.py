@@ -23,7 +23,6 @@ Jones' approximation).
 
 Holds: :func:`typical_section`, :func:`typical_section_si`, :func:`theodorsen_section`,
 :func:`theodorsen_section_si`, :data:`HODGES_PIERCE_EXAMPLE`, :data:`LEE_JIANG_WONG_EXAMPLE`.
-May import: ``model``, ``aero``, ``_validation``, ``errors``.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Holds: :func:`reproduce` (the thesis reproduction), :func:`model_report` (any wing model),
 the computed values (:class:`ReproductionData`, :class:`ModelStudy`) and the document and
-writers. May import: everything below ``wingrs.report`` and ``wingrs.thesis``.
+writers.
 """
 
 from ..thesis.cases import ThesisCases, thesis_cases

@@ -5,7 +5,7 @@ Holds :class:`ForkedCall`. The report records every warning raised while it is c
 raises are recorded there and raised again, in the order raised, into the caller's record
 when :meth:`ForkedCall.get` returns, so the report lists them as if the function had run in
 the caller. Where the platform cannot fork, or when asked, the function runs in
-:meth:`ForkedCall.get`. May import: the standard library.
+:meth:`ForkedCall.get`.
 """
 
 from __future__ import annotations

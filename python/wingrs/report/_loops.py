@@ -6,7 +6,7 @@ poles scale with v), and a controller that does not depend on the plant speed, t
 matrix is a quadratic polynomial in v. Three builds then give every speed of a flutter scan or a V-g
 sweep; the polynomial is checked against two more builds and used only when it reproduces them to
 rounding (a reduced plant, whose realisation is not polynomial in v, fails the check and every speed is
-built). May import: numpy, ``wingrs.closedloop``, ``wingrs.lti``, ``wingrs.errors``.
+built).
 """
 
 from __future__ import annotations

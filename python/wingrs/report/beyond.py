@@ -4,9 +4,7 @@ Holds: :class:`BeyondData` and :func:`compute_beyond`: the closed-loop flutter s
 each design on the reduced and the full plant, fixed at v = 0 or gain scheduled; the
 modes the notch hides; output against force disturbances; the energy against
 suppression trade-off across n and f. The design-by-design evaluation on the full
-plant (V-g, effort, margins, sweep) is the generic :mod:`wingrs.report.study`. May
-import: ``wingrs.analysis``, ``wingrs.design``, ``wingrs.thesis`` and ``wingrs.report``
-(runs, _loops).
+plant (V-g, effort, margins, sweep) is the generic :mod:`wingrs.report.study`.
 """
 
 from __future__ import annotations

@@ -2,8 +2,7 @@
 
 Holds: :func:`reproduce` (the thesis reproduction), :func:`model_report` (a report for any
 wing model and its designs), :class:`ReproductionReport`, the output checks done before
-any long work, and the writing of HTML, Markdown, JSON and PNGs. May import: every
-module of ``wingrs.report`` and ``wingrs.thesis``.
+any long work, and the writing of HTML, Markdown, JSON and PNGs.
 """
 
 from __future__ import annotations

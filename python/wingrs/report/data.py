@@ -3,8 +3,7 @@
 Holds: :class:`ReproductionData` (the thesis's designs, every figure's data, Table 1, the
 Monte Carlo energy study, the chapter-by-chapter loops) and :func:`compute_all`. The
 thesis choices come from :mod:`wingrs.thesis.cases`; every engine call goes through
-:mod:`wingrs.report.runs`. May import: ``wingrs.model``, ``wingrs.design``,
-``wingrs.closedloop``, ``wingrs.thesis`` and ``wingrs.report`` (runs, study).
+:mod:`wingrs.report.runs`.
 """
 
 from __future__ import annotations

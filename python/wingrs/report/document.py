@@ -3,8 +3,7 @@
 Holds: the block types a writer renders (:class:`Paragraph`, :class:`Table`,
 :class:`Matrix`, :class:`Figure`, :class:`Link`, :class:`Badge`), :class:`Section`,
 :class:`Document`, and the number formatting every writer shares. Builders turn computed
-data into a Document; the writers (HTML, Markdown) read only the Document. May import:
-numpy and ``wingrs.report.figures``.
+data into a Document; the writers (HTML, Markdown) read only the Document.
 """
 
 from __future__ import annotations

@@ -3,8 +3,7 @@
 Holds: the peak and RMS actuator force for a unit disturbance step
 (:func:`step_effort`) and under random disturbances (:func:`random_effort`), and
 singular-value (disk) margins at the plant input and output from the loop's
-sensitivities (:func:`loop_margins`). May import: numpy, ``wingrs.closedloop``,
-``wingrs.simulate`` (result types) and ``wingrs.lti``.
+sensitivities (:func:`loop_margins`).
 
 Margins: with ``S`` the sensitivity at a loop-breaking point (output:
 ``S_o = (I + G K)^-1``, the response of ``y`` to an output disturbance; input:

@@ -5,7 +5,7 @@ Holds: :class:`FigureSpec` (a key, a title and a function that fills a matplotli
 :func:`missing_labels` (axes without a label or a unit), and :func:`render_all`
 (PNGs of many specs, in parallel worker processes where the platform forks). Uses
 matplotlib's object-oriented API only (no pyplot state), so the bytes depend only on the
-data. May import: matplotlib (lazily), the standard library.
+data.
 """
 
 from __future__ import annotations

@@ -3,8 +3,7 @@
 Holds: :func:`default_designs` (least effort, Nyquist array and LQG designs for any model,
 each skipped with its reason where it does not apply) and :func:`default_settings`. These
 are choices of ``wingrs report``, not library defaults: pass your own designs and
-:class:`~wingrs.report.study.StudySettings` to :func:`wingrs.report.model_report`. May
-import: ``wingrs.design`` and ``wingrs.report.study``.
+:class:`~wingrs.report.study.StudySettings` to :func:`wingrs.report.model_report`.
 """
 
 from __future__ import annotations

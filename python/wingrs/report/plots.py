@@ -3,8 +3,7 @@
 Holds: :func:`thesis_figures` (the specs of chapters 3-9, each panel titled with the
 thesis figure it reproduces) and the panel helpers shared with the model-study figures.
 Every axis carries its unit: time in s, speed in m/s, frequency in rad/s, deflections
-and forces in the model's percentage units. May import: numpy, ``wingrs.report``
-(figures, data, study).
+and forces in the model's percentage units.
 """
 
 from __future__ import annotations

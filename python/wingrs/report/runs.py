@@ -3,7 +3,6 @@
 Holds: the random disturbance of the Monte Carlo studies (:class:`DisturbanceModel`),
 step responses of a closed loop and Monte Carlo summaries. The rest of the report calls
 the engine only through these functions, so a change of the simulate API is made here.
-May import: ``wingrs.simulate``, ``wingrs.closedloop`` and ``wingrs.lti``.
 """
 
 from __future__ import annotations

@@ -6,9 +6,7 @@ and for each design its gains, its closed loop at the design speed, the closed-l
 poles against speed (V-g), its closed-loop flutter speed, its control effort, its disk
 margins at the design speed and across the speeds, and a Monte Carlo sweep over speeds
 (energy and suppression with 95 % confidence intervals). :func:`study_model` computes a
-:class:`ModelStudy`; writers only read it. May import: ``wingrs.model``,
-``wingrs.analysis``, ``wingrs.closedloop``, ``wingrs.design`` (types) and
-``wingrs.report`` (runs, effort, _loops).
+:class:`ModelStudy`; writers only read it.
 """
 
 from __future__ import annotations

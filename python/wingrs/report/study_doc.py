@@ -2,8 +2,7 @@
 
 Holds: :func:`study_sections` (open loop, each design and its gains, closed-loop
 flutter, control effort, margins, the Monte Carlo sweep) and :func:`design_rows` (the
-summary row of each design). May import: numpy and ``wingrs.report`` (document,
-figures, study).
+summary row of each design).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Figures of a model study (any wing): V-g and V-omega, poles, effort, margins and the Monte Carlo sweep.
 
 Holds: :func:`study_figures`, the specs drawn from a :class:`~wingrs.report.study.ModelStudy`;
-labels carry the study's units. May import: numpy and ``wingrs.report`` (figures, study, plots).
+labels carry the study's units.
 """
 
 from __future__ import annotations

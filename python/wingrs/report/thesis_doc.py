@@ -2,8 +2,7 @@
 
 Holds: :func:`thesis_document`, which turns the computed :class:`Reproduction` (thesis data,
 verdicts, claims, beyond, model study) into a :class:`~wingrs.report.document.Document`,
-and the builders of each part. Formatting only: every number comes from the data. May
-import: numpy, ``wingrs.thesis`` (data, checks) and ``wingrs.report``.
+and the builders of each part. Formatting only: every number comes from the data.
 """
 
 from __future__ import annotations

@@ -8,8 +8,6 @@ user-supplied frequency-domain model, e.g. the exact Theodorsen function); with 
 model, with lags or not; :meth:`Turbulence.from_model` reads a model's own), the RMS response of the
 open loop and of each design under Dryden and von Karman turbulence, from the Lyapunov equation of
 the loop with the shaping filter appended (exact for the linear model; no sampling).
-May import: numpy, scipy (lazily), ``wingrs.aero``, ``wingrs.model``, ``wingrs.lti``, ``wingrs.errors``,
-``wingrs.verdict`` and ``wingrs.report`` (study).
 """
 
 from __future__ import annotations

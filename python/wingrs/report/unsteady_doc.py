@@ -2,8 +2,7 @@
 
 Holds: :func:`unsteady_figures` (V-g and V-omega of the state space with lag states beside the p-k
 method, on the same axes), :func:`unsteady_section` and :func:`unsteady_summary` (the flutter speeds of
-both methods for the report's summary), :func:`unsteady_json`. May import: numpy and ``wingrs.report``
-(document, figures, study, unsteady).
+both methods for the report's summary), :func:`unsteady_json`.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Holds: :func:`to_html` (one file, the stylesheet and every PNG inlined) and
 :func:`to_markdown` (the PNGs beside it, under ``figures/``). The writers read only the
-document and the figures' bytes. May import: jinja2 and ``wingrs.report.document``.
+document and the figures' bytes.
 """
 
 from __future__ import annotations

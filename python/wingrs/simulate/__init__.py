@@ -22,7 +22,6 @@ Modules (each may import only those before it): ``signals`` (Step, WhiteNoise),
 states, noise, the engine spec), ``results``,
 ``engine`` (simulate, simulate_summary, step_map), ``noise`` (generate_noise,
 NoiseStream), ``timeresp`` (step_response).
-May import: numpy, ``wingrs._core``, ``wingrs.errors``, ``wingrs._validation``, ``wingrs.lti``.
 """
 
 from __future__ import annotations

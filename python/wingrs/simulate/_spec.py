@@ -10,8 +10,6 @@ the time-grid rule (:class:`Grid`, :func:`grid`, :func:`time_grid`), systems and
 signal selection, progress callbacks. What drives the runs (steps, input
 arrays, initial states, noise) and the spec itself are in
 :mod:`wingrs.simulate._drive`.
-
-May import: numpy, ``wingrs.errors``, ``wingrs._validation``, ``wingrs.lti``.
 """
 
 from __future__ import annotations

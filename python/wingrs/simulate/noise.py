@@ -4,8 +4,6 @@ Holds :func:`generate_noise` (a whole record) and :class:`NoiseStream` (block by
 block in time), both in python-control order (channel, run, time), so a record
 can be passed back as ``inputs=``: ``simulate(sys, inputs=generate_noise(...))``
 equals ``simulate(sys, noise=WhiteNoise(...))`` for the same seed, runs, grid and hold.
-
-May import: numpy, ``wingrs._core``, ``wingrs._validation``, ``wingrs.simulate._spec``.
 """
 
 from __future__ import annotations

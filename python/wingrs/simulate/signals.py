@@ -2,7 +2,6 @@
 
 Holds :class:`Step` and :class:`WhiteNoise` (plain descriptions; they are checked
 against a system in :mod:`wingrs.simulate._spec`).
-May import: nothing from wingrs.
 """
 
 from __future__ import annotations

@@ -8,8 +8,6 @@
 integrates it (RK4 by default, ``method="zoh"`` for the exact map).
 
 Holds :func:`step_response` and its automatic time-grid rule.
-May import: numpy, ``wingrs._core``, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.verdict``,
-``wingrs.simulate.{_spec, _drive, engine, results}``.
 """
 
 from __future__ import annotations

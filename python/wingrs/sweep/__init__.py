@@ -13,8 +13,6 @@ worker lost and its tasks rerun. With ``results=`` every finished cell's row is 
 file, and a sweep interrupted (Ctrl-C, an exception, a lost machine) resumes from it.
 
 Holds: :func:`sweep`, and re-exports :func:`sweep_columns`, :class:`SweepSpec`, the column lists.
-May import: numpy, pandas, dask (lazily), ``wingrs._validation``, ``wingrs.errors``,
-``wingrs.simulate``, and this package's modules.
 """
 
 from __future__ import annotations

@@ -6,9 +6,7 @@ from noise stream ``i`` of the seed) and is reduced at once to exact moments
 and whichever process ran each chunk. :func:`simulate_chunk` is the only call into the engine.
 
 Holds: the columns, :class:`SweepSpec`, :class:`ChunkTask`, :class:`Cell`, :class:`ChunkStats`,
-:func:`run_chunk`, :func:`build_cells`, :func:`cell_row`. May import: numpy, ``wingrs.analysis``,
-``wingrs.closedloop``, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.simulate``, ``wingrs._validation``,
-``._exact``.
+:func:`run_chunk`, :func:`build_cells`, :func:`cell_row`.
 """
 
 from __future__ import annotations

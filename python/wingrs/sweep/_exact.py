@@ -9,7 +9,7 @@ Merging two chunks adds integers, and the mean and the standard deviation are ro
 correctly, at the end. Any split of the runs into chunks, reduced in any order, gives the
 same bits.
 
-Holds: :class:`ExactMoments`. May import: numpy.
+Holds: :class:`ExactMoments`.
 """
 
 from __future__ import annotations

@@ -4,8 +4,7 @@ The log goes through :mod:`logging` (logger ``wingrs.sweep``, INFO: the plan, a 
 finished cell, the end; the per-cell lines drop to DEBUG while a bar shows them). The library
 never prints.
 
-Holds: :data:`log`, :class:`Progress` (the bar rule is :mod:`wingrs._progress`'s). May import:
-``wingrs._progress``, ``._cells``.
+Holds: :data:`log`, :class:`Progress` (the bar rule is :mod:`wingrs._progress`'s).
 """
 
 from __future__ import annotations

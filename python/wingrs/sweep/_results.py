@@ -11,8 +11,7 @@ a file of another sweep, a file that is not a sweep file, or a damaged row befor
 refused with a message naming the file. An open file is locked (POSIX ``flock``) so two sweeps
 cannot append to it at once.
 
-Holds: :func:`spec_hash`, :func:`check_path`, :class:`ResultsFile`. May import: numpy,
-``wingrs._core`` (its version), ``wingrs.errors``, ``._cells``.
+Holds: :func:`spec_hash`, :func:`check_path`, :class:`ResultsFile`.
 """
 
 from __future__ import annotations

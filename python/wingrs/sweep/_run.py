@@ -7,8 +7,7 @@ interval. On Dask at most ``window`` tasks are in flight (more are submitted as 
 with ``retries``; a worker that dies has its tasks rerun elsewhere by the scheduler; on any
 exception or Ctrl-C the tasks not yet finished are cancelled before it propagates.
 
-Holds: :func:`run_local`, :func:`run_dask`, :func:`dask_client`. May import: dask.distributed (lazily),
-``wingrs.errors``, ``._cells``.
+Holds: :func:`run_local`, :func:`run_dask`, :func:`dask_client`.
 """
 
 from __future__ import annotations

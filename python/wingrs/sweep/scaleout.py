@@ -11,8 +11,7 @@ max) of ``dask xN`` over ``dask x1`` (the scale-out, ideally N) and over ``local
 distributing, ideally 1 on the same cores), with the machine's core count and load average. Each
 contender's time is also logged (``wingrs.sweep``, INFO) as it comes.
 
-Holds: :class:`ScaleoutResult`, :func:`scaleout`. May import: dask.distributed (lazily), pandas,
-``wingrs.errors``, ``wingrs._validation``, this package.
+Holds: :class:`ScaleoutResult`, :func:`scaleout`.
 """
 
 from __future__ import annotations

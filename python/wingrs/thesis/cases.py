@@ -3,8 +3,7 @@
 Holds: the section 4.2, 5.1 and chapter-6 design choices (zero, gains, steady
 state, outer-loop gain, notch poles, Nyquist-array loop gains) and the functions
 that build those designs from a model with the library's own design code (never
-from printed gains). May import: ``wingrs.model``, ``wingrs.design`` and
-``wingrs.thesis.data``; nothing below ``wingrs.thesis`` imports this module.
+from printed gains).
 """
 
 from __future__ import annotations

@@ -3,8 +3,7 @@
 Holds: the matrices of equations 3.4 and 3.5 (the thesis wing), every number the
 thesis prints that can be computed from them (:data:`PRINTED`, each with its printed
 text), the causes of the errata (:data:`CAUSES`) and the rounded inputs the thesis
-computes with (:data:`ROUNDINGS`). May import: numpy and
-:mod:`wingrs.thesis.printed`. The computations live in
+computes with (:data:`ROUNDINGS`). The computations live in
 :mod:`~wingrs.thesis.checks` (from the model) and :mod:`~wingrs.thesis.errata`
 (from each cause and each rounded input).
 

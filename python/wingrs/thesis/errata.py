@@ -4,8 +4,7 @@ Holds: :func:`cause_values` (for every cause of :data:`~wingrs.thesis.data.CAUSE
 can be computed, the value it gives for each number it explains) and
 :func:`rounded_values` (for every rounding of :data:`~wingrs.thesis.data.ROUNDINGS`,
 the value the rounded input gives). Both take the model and read the printed values
-they need from :data:`~wingrs.thesis.data.PRINTED`. May import: ``wingrs.model``,
-``wingrs.design``, ``wingrs.closedloop`` and ``wingrs.thesis`` (data, printed, cases).
+they need from :data:`~wingrs.thesis.data.PRINTED`.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 Holds: the verdict names, :class:`PrintedValue` (one printed number with the precision
 derived from its printed text), :class:`Cause` and :class:`Rounding` (what an erratum's
 cause or a known rounded input is), :class:`Interval`, and the comparison rules
-(:func:`agrees`, :func:`digit_edits`). May import: numpy and the standard library only.
+(:func:`agrees`, :func:`digit_edits`).
 
 A printed number is *reproduced* when a computed value lies within half a unit of its
 last printed digit: ``"2.372e4"`` means 23720 +- 5, ``"0.1057"`` means 0.1057 +- 0.00005.

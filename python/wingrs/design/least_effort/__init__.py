@@ -12,7 +12,6 @@ Holds (re-exports): ``effort`` (``Q``, ``h``, the effort index ``J`` and its exa
 form), ``minimise`` (the minimum of ``J`` for any m), ``root_locus`` (the inner-loop locus,
 its branches, the gain for a damping ratio), ``gains`` (outer, conventional and distributed
 gains) and ``design`` (the design object, :func:`least_effort` and :func:`design_wing`).
-May import: its own modules only.
 """
 
 from .design import LeastEffortDesign, design_wing, least_effort

@@ -4,9 +4,6 @@ Holds: :class:`LeastEffortDesign` (gains, the effort index, the root locus, its 
 and its stability on the design and the full plant), :func:`least_effort` (a design on a
 given plant) and :func:`design_wing` (a design on a wing model's reduced plant, optionally
 notch-compensated).
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs._warnings``, ``wingrs.closedloop``,
-``wingrs.errors``, ``wingrs.lti``, ``wingrs.model``, ``wingrs.design._plant``,
-``wingrs.design.notch``, ``wingrs.design.stability`` and the sibling modules of this package.
 """
 
 from __future__ import annotations

@@ -4,7 +4,6 @@ Holds: the first-degree numerator ``G(s) = (N_1 s + N_0) / Delta(s)`` of a plant
 coefficient matrix ``Q(k)``, the inner-loop row ``h`` solving ``Q h = b0 [x; 1]``, the
 closed form of ``J(k) = |k|^2 |h(k)|^2`` for any m, and the exact rational ``J(n)`` of a
 2 x 2 plant with its global minimum (:class:`EffortIndex`).
-May import: numpy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.lti``.
 
 For ``k = [1, n_2, ..., n_m]`` write ``a = N_0 k`` and ``c = N_1 k``: ``Q = [a^T; c^T]`` and the
 minimum-norm ``h`` (the only one for m = 2) gives

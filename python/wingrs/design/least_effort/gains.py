@@ -3,8 +3,6 @@
 Holds: :func:`outer_gain` (``P``), :func:`conventional_gains` (``K``, ``H``),
 :class:`DistributedGains` and :func:`distribute_gains` (gains moved between the forward and
 feedback paths by a factor), and :func:`diag_f` (the outer feedback gain as a matrix).
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.closedloop``,
-``wingrs.errors``.
 """
 
 from __future__ import annotations

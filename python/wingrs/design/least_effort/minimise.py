@@ -1,8 +1,6 @@
 """The least-effort gain ratios of an m x m plant (any m >= 2), by the analytic gradient of J.
 
 Holds: :class:`EffortMinimum` and :func:`minimise_effort`.
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.lti`` and
-``.effort`` (the closed form of ``J``).
 
 ``J(k)`` (see :mod:`.effort`) is a ratio of quartic forms, so it depends only on the
 direction of ``k``: the search runs over directions. It evaluates ``J`` on a cover of the

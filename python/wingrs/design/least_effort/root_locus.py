@@ -3,7 +3,6 @@
 Holds: :class:`RootLocus` and :func:`root_locus` (branches tracked over gains),
 :class:`LocusBranch` and :func:`locus_branches` (the oscillatory branches, numbered), and
 :func:`gain_for_damping` (the gain at which a chosen branch reaches a damping ratio).
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.lti``.
 
 Branch numbering (the rule ``branch=`` follows everywhere): the branches that start at an
 oscillatory open-loop pole (positive imaginary part; its conjugate mirrors it) are numbered

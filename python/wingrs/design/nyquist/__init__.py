@@ -17,7 +17,6 @@ Ostrowski's bands then bound the closed-loop inverse diagonal elements
 
 Holds (re-exports): ``array`` (the array, bands, dominance), ``theorems`` (encirclements,
 Rosenbrock, Ostrowski) and ``design`` (precompensator and proportional loops).
-May import: its own modules only.
 """
 
 from .array import Dominance, NyquistArray, evaluate, frequency_grid, nyquist_array

@@ -3,8 +3,6 @@
 Holds: :func:`evaluate` (a plant at complex points), :func:`frequency_grid` (a grid that
 resolves resonances), :class:`Dominance`, :class:`NyquistArray` (with its m x m plot and the
 dominance plot) and :func:`nyquist_array`.
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.closedloop``,
-``wingrs.errors``, ``wingrs.lti``; ``wingrs.plotting`` lazily.
 """
 
 from __future__ import annotations

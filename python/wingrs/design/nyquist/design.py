@@ -1,9 +1,6 @@
 """The Nyquist-array design: precompensator ``G(0)^-1`` and proportional loops (equations 6.2, 6.3).
 
 Holds: :class:`NyquistArrayDesign` and :func:`nyquist_design`.
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.closedloop``,
-``wingrs.errors``, ``wingrs.lti``, ``wingrs.model``, ``wingrs.design._plant``,
-``wingrs.design.stability`` and the sibling modules of this package.
 """
 
 from __future__ import annotations

@@ -3,8 +3,6 @@
 Holds: :func:`encirclements` (winding numbers over the Nyquist contour),
 :class:`RosenbrockStability` and :func:`rosenbrock_stability`, :class:`OstrowskiBands` and
 :func:`ostrowski_bands`.
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.closedloop`` (the
-stability rule), ``wingrs.errors`` and ``.array``.
 
 Open-loop poles are counted by the rule of :func:`wingrs.verdict.stability_verdict`: ``P0``
 counts the unstable ones, and a plant with poles on the imaginary axis (an undamped wing) makes

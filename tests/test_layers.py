@@ -105,14 +105,17 @@ def test_every_module_has_a_layer():
 
 
 def test_the_import_parser_sees_relative_lazy_and_type_checking_imports():
-    # wingrs.stability: `from .lti import damping` (runtime) and `from .model import WingModel`
-    # under TYPE_CHECKING (not counted); wingrs.models.section: `from ..model import WingModel`
+    # wingrs.stability: `from .lti import damping` (runtime); wingrs.models.section: `from ..model import WingModel`
     got = {(m, t) for m, _, t in EDGES}
     assert ("wingrs.stability", "wingrs.lti") in got
-    assert ("wingrs.stability", "wingrs.model") not in got
+    assert ("wingrs.stability", "wingrs.model") not in got  # the scans are a base class of the model
     assert ("wingrs.models.section", "wingrs.model") in got
     assert ("wingrs.model", "wingrs._core") in got  # `from . import _core, modelfile`
     assert ("wingrs.model", "wingrs.modelfile") in got
+    code = ("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .model import WingModel\nelse:\n"
+            "    from .lti import StateSpace\ndef f():\n    from .poly import PolyMatrix\n")
+    seen = {mod for _, mod, _ in _imports(ast.parse(code), set())}
+    assert seen == {"typing", ".lti", ".poly"}  # the else branch and the lazy import count, TYPE_CHECKING not
 
 
 def test_no_module_imports_from_a_layer_above_its_own():

@@ -9,7 +9,7 @@ JSON-ready through ``to_dict``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, Protocol, cast
 
 import numpy as np
 
@@ -19,8 +19,19 @@ from .errors import InputError
 from .lti import damping
 from .poly import poly_to_str
 
-if TYPE_CHECKING:
-    from .model import WingModel
+
+class _Model(Protocol):
+    """What the open-loop picture reads of a :class:`wingrs.WingModel` (which derives from the scans
+    below, so this module cannot import it)."""
+
+    @property
+    def size(self) -> int: ...
+    @property
+    def lags(self) -> tuple[Any, ...]: ...
+    def determinant(self, v: float) -> np.ndarray: ...
+    def numerator(self, v: float) -> np.ndarray: ...
+    def poles(self, v: float) -> np.ndarray: ...
+    def to_dict(self, plain: bool = False) -> dict[str, Any]: ...
 
 __all__ = ["StabilityBoundary", "PoleSweep", "OpenLoopAnalysis", "StabilityScans", "AXIS_TOL", "DEFAULT_V_MAX",
            "axis_tolerance", "boundary_from_core"]
@@ -153,7 +164,7 @@ class PoleSweep(ValueEquality):
 class OpenLoopAnalysis(ValueEquality):
     """The open-loop picture of a wing model at several speeds (see :meth:`WingModel.analyze`)."""
 
-    model: WingModel
+    model: _Model
     velocities: np.ndarray
     flutter: StabilityBoundary
     divergence: StabilityBoundary
@@ -397,4 +408,4 @@ class StabilityScans:
             rng = self.speed_range
             velocities = np.linspace(rng[0], rng[1], 5) if rng else (0.0, 5.0, 10.0, 15.0, 20.0)
         vs = as_speeds(velocities)
-        return OpenLoopAnalysis(cast("WingModel", self), vs, self.flutter_speed(v_max), self.divergence_speed(v_max))
+        return OpenLoopAnalysis(cast(_Model, self), vs, self.flutter_speed(v_max), self.divergence_speed(v_max))

@@ -116,3 +116,32 @@ def test_bad_closed_loop_arguments():
     ss = wingrs.StateSpace([[-1.0]], [[1.0]], [[1.0]], [[1.0]])
     with pytest.raises(DesignError, match="ill-posed"):
         wingrs.close_loop(ss, wingrs.conventional([[1.0]], [[-1.0]]))
+
+
+@pytest.mark.parametrize("reduced", [False, True])
+def test_suppression_of_the_precompensated_loop_is_k_over_1_plus_k(reduced):
+    """u = G(0)^-1 diag(k) (kr r - y) makes S(0) = (I + diag(k))^-1: 100 k / (1 + k) % on channel i (analytic)."""
+    from wingrs.design import nyquist_design
+
+    k = np.array([0.1, 0.7])
+    d = nyquist_design(model=wingrs.thesis.wing(), v=0.0, gains=k, reduced=reduced)
+    cl = d.closed_loop(0.0, reduced=reduced)
+    np.testing.assert_allclose(cl.suppression(), 100 * k / (1 + k), rtol=1e-10)
+
+
+def test_suppression_is_the_sensitivity_at_zero_of_a_static_loop():
+    """100 (1 - diag (I + G(0) Ky)^-1) from the transfer matrix, apart from any state space."""
+    wing = wingrs.thesis.wing()
+    k, h, P, f = gains()
+    cl = wingrs.close_loop(wing.state_space(5.0), wingrs.dual_loop(k, h, P, f))
+    Ky = np.outer(k, h) + P * f
+    G0 = np.real(np.linalg.inv(wing.A2 + 25.0 * wing.C))  # M(0, v)^-1 = (A2 + v^2 C)^-1
+    S0 = np.linalg.inv(np.eye(2) + G0 @ Ky)
+    np.testing.assert_allclose(cl.suppression(), 100 * (1 - np.diag(S0)), rtol=1e-9)
+
+
+def test_a_loop_that_is_not_stable_has_no_suppression():
+    wing = wingrs.thesis.wing()
+    cl = wingrs.close_loop(wing.state_space(80.0), wingrs.open_loop(2))  # beyond the flutter speed 68.016
+    with pytest.raises(DesignError, match="unstable: a loop that is not stable has no steady-state suppression"):
+        cl.suppression()

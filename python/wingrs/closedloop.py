@@ -350,6 +350,28 @@ class ClosedLoop(ValueEquality):
         ins = [self.system.input_index(i) for i in (inputs or self.controller.references)]
         return G[np.ix_(outs, ins)]
 
+    def suppression(self) -> np.ndarray:
+        """Steady-state suppression of each disturbance channel, ``100 (1 - S_ii(0))`` in percent.
+
+        ``S(0)`` is the loop's DC gain from ``delta[i]`` to ``y[i]`` (the output sensitivity at
+        ``s = 0`` for output disturbances): 100 % removes a constant disturbance, 0 % leaves it
+        as it is, below 0 amplifies it.
+
+        Returns
+        -------
+        ndarray
+            One value per disturbance channel.
+
+        Raises
+        ------
+        DesignError
+            If the loop is not stable (:meth:`verdict`): it has no steady state.
+        """
+        verdict = self.verdict()
+        if verdict != "stable":
+            raise DesignError(f"the loop is {verdict}: a loop that is not stable has no steady-state suppression")
+        return 100.0 * (1.0 - np.diag(self.dcgain(self.y_labels, self.delta_labels)))
+
     @property
     def y_labels(self) -> list[str]:
         """Names of the deflection outputs."""

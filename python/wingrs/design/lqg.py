@@ -135,7 +135,7 @@ def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_ba
     S = np.eye(m) if Ss is None else as_matrix(Ss, "Ss", (m, m))
     # DC gain r -> y of the loop around the real plant with N = I, then scale: T0(N) = T0(I) N
     tmp = LqgDesign(K, L, np.eye(m), qv, rv, aug, model, v, reduced)
-    T0 = _dc(close_loop(plant, tmp.controller()), "r")
+    T0 = close_loop(plant, tmp.controller()).dcgain()  # y from r
     if np.linalg.cond(T0) > 1e12:
         raise DesignError("the LQG loop has a singular DC gain from r to y; no prefilter gives Ss")
     N = np.linalg.solve(T0, S)
@@ -148,18 +148,8 @@ def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_ba
     return replace(d, stability=st)
 
 
-def _dc(cl: ClosedLoop, which: str) -> np.ndarray:
-    G = cl.system.dcgain()
-    ys = [cl.system.output_index(o) for o in cl.y_labels]
-    if which == "r":
-        ins = [cl.system.input_index(i) for i in cl.controller.references]
-    else:
-        ins = [cl.system.input_index(i) for i in cl.delta_labels]
-    return G[np.ix_(ys, ins)]
-
-
 def dc_suppression(cl: ClosedLoop) -> np.ndarray:
-    """Steady-state suppression ``100 (1 - S_ii(0))`` of each output disturbance, in percent.
+    """Steady-state suppression of each output disturbance, in percent (:meth:`ClosedLoop.suppression`).
 
     Parameters
     ----------
@@ -173,10 +163,10 @@ def dc_suppression(cl: ClosedLoop) -> np.ndarray:
     """
     if not isinstance(cl, ClosedLoop):
         raise InputError(f"`cl` must be a ClosedLoop; got {type(cl).__name__}")
-    verdict = cl.verdict()
-    if verdict != "stable":
-        raise DesignError(f"`cl` is {verdict}: a loop that is not stable has no steady-state suppression")
-    return 100.0 * (1.0 - np.diag(_dc(cl, "delta")))
+    try:
+        return cl.suppression()
+    except DesignError as exc:
+        raise DesignError(f"`cl`: {exc}") from None
 
 
 def lqg_for_suppression(target: float, model: WingModel, v: float | None = None, *, reduced: bool = False,

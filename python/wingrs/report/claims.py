@@ -228,7 +228,7 @@ def _compensated(data: ReproductionData) -> list[Claim]:
 def _suppression(data: ReproductionData) -> list[Claim]:
     claims: list[Claim] = []
     # Chapter 8: disturbance suppression.
-    sup = {v: 100 * (1 - np.diag(_dc(data, f"ch5 dual v={v:g}", Y, D))) for v in SPEEDS}
+    sup = {v: data.loops[f"ch5 dual v={v:g}"].suppression() for v in SPEEDS}
     claims.append(Claim(
         "ch8 55%", "Chapter 8, figures 8.1a, b", "At least 55 % disturbance suppression is achieved at v = 0.",
         "steady-state suppression 100 (1 - S_ii(0)) for unit steps on delta[0], delta[1]",
@@ -318,7 +318,7 @@ def _nyquist(data: ReproductionData) -> list[Claim]:
         SUPPORTED if np.allclose(na_ss, np.eye(2), atol=1e-9) else CONTRADICTED))
     assert c.na is not None
     k_na = float(c.na.gains[0])
-    na_sup = {v: 100 * (1 - np.diag(_dc(data, f"na v={v:g}", Y, D))) for v in (0.0, 20.0)}
+    na_sup = {v: data.loops[f"na v={v:g}"].suppression() for v in (0.0, 20.0)}
     claims.append(Claim(
         "ch9 10%", "Chapter 9, figures 9.3, 9.4; chapter 10", "At least 10 % disturbance suppression at v = 0 and "
         "20 m/s (which is poor).", "steady-state suppression of the Nyquist-array loop",

@@ -222,12 +222,16 @@ def _closer(design: Any, reduced: bool, disturbance: str = "output") -> Any:
     return lambda v: design.closed_loop(float(v), reduced=reduced, disturbance=disturbance)
 
 
+def _suppression(loop: ClosedLoop) -> np.ndarray:
+    """:meth:`ClosedLoop.suppression`, NaN for a loop that is not stable (it has no steady state)."""
+    return loop.suppression() if loop.is_stable() else np.full(len(loop.delta_labels), np.nan)
+
+
 def _design_study(label: str, design: Any, s: StudySettings, lags: bool = False) -> DesignStudy:
     build = _closer(design, s.reduced)
     loop = build(s.v_design)
     inputs = list(loop.controller.references) + loop.delta_labels
     resp = steps(loop, inputs, s.t_step, s.dt)
-    S = loop.dcgain(loop.y_labels, loop.delta_labels)
     forces = [f"f[{i}]" for i in range(len(loop.delta_labels))]
     vs = np.linspace(0.0, s.v_max, s.vg_points)
     fast = state_matrices(build, s.v_max)  # every speed from three builds where the loop is quadratic in v
@@ -245,7 +249,7 @@ def _design_study(label: str, design: Any, s: StudySettings, lags: bool = False)
         for k in vs_m:
             vs_m[k].append(mm[k].alpha)
     margins = loop_margins(loop, force(s.v_design), margin_grid(loop.poles()))
-    return DesignStudy(label, design, design_gains(design), loop, 100 * (1 - np.diag(S)), resp,
+    return DesignStudy(label, design, design_gains(design), loop, _suppression(loop), resp,
                        step_effort(resp, forces, loop.delta_labels), vg, flutter, margins, mspeeds,
                        {k: np.array(v) for k, v in vs_m.items()})
 
@@ -253,8 +257,7 @@ def _design_study(label: str, design: Any, s: StudySettings, lags: bool = False)
 def _sweep_cell(label: str, design: Any, v: float, s: StudySettings) -> SweepCell:
     cl = design.closed_loop(float(v), reduced=s.reduced)
     m = len(cl.delta_labels)
-    S = cl.dcgain(cl.y_labels, cl.delta_labels) if cl.is_stable() else np.full((m, m), np.nan)
-    sup = 100 * (1 - np.diag(S))
+    sup = _suppression(cl)
     if not cl.is_stable():
         nan = np.full(m, np.nan)
         return SweepCell(label, float(v), False, 0, 0, (np.nan, np.nan), sup, nan, None, None)

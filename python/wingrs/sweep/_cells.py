@@ -148,14 +148,6 @@ def chunks(runs: int, per: int) -> Iterator[tuple[int, int]]:
         yield first, min(per, runs - first)
 
 
-def _suppression(cl: ClosedLoop) -> list[float]:
-    G = cl.system.dcgain()
-    ys = [cl.system.output_index(o) for o in cl.y_labels]
-    ds = [cl.system.input_index(d) for d in cl.delta_labels]
-    S = G[np.ix_(ys, ds)]
-    return [float(100 * (1 - S[i, i])) for i in range(min(S.shape))]
-
-
 def cell_row(cell: Cell, stats: ChunkStats, columns: list[str]) -> dict[str, Any]:
     """The table row of a finished cell (Python scalars only, so rows read back from a file compare equal)."""
     ok = stats.runs - stats.diverged
@@ -172,8 +164,8 @@ def cell_row(cell: Cell, stats: ChunkStats, columns: list[str]) -> dict[str, Any
         for i, (r, p) in enumerate(zip(stats.rms, stats.peak, strict=True)):
             row[f"rms_y{i}"] = r.mean()
             row[f"peak_y{i}"] = p.mean()
-    for i, s in enumerate(_suppression(cell.loop) if stable else []):
-        row[f"suppression_{i}"] = s
+    for i, s in enumerate(cell.loop.suppression() if stable else []):
+        row[f"suppression_{i}"] = float(s)
     return row
 
 

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import Polynomial
 
-from ..closedloop import ClosedLoop
 from ..errors import InputError
 from ..lti import TransferMatrix
 from ..model import WingModel
@@ -241,11 +240,6 @@ def _table1(model: WingModel) -> dict[str, float]:
     return {f"table1/{k}": f.R[k] / 1e3 for k in ("R1", "R3", "R4", "R8")}
 
 
-def _dc_block(cl: ClosedLoop, outputs: list[str], inputs: list[str]) -> np.ndarray:
-    G = cl.system.dcgain()
-    return G[np.ix_([cl.system.output_index(o) for o in outputs], [cl.system.input_index(i) for i in inputs])]
-
-
 @register
 def _chapters6to9(model: WingModel) -> dict[str, float]:
     from ..simulate import Step, simulate
@@ -262,12 +256,9 @@ def _chapters6to9(model: WingModel) -> dict[str, float]:
                      output_indices=["y[0]", "y[1]"]).y
     out["ch7/inner peak q1"], out["ch7/inner peak q2"] = np.abs(inner).max(axis=1)
     ch5 = chapter5_design(model=model)
-    Y, D = ["y[0]", "y[1]"], ["delta[0]", "delta[1]"]
-    s0 = 100 * (1 - np.diag(_dc_block(ch5.closed_loop(0.0, reduced=True), Y, D)))
-    out["ch8/suppression v=0"] = float(s0.min())
-    s20 = 100 * (1 - np.diag(_dc_block(ch5.closed_loop(20.0, reduced=True), Y, D)))
-    out["ch8/suppression v=20"] = float(s20[0])
-    out["ch9/suppression"] = float(100 * (1 - np.diag(_dc_block(na.closed_loop(0.0, reduced=True), Y, D))).min())
+    out["ch8/suppression v=0"] = float(ch5.closed_loop(0.0, reduced=True).suppression().min())
+    out["ch8/suppression v=20"] = float(ch5.closed_loop(20.0, reduced=True).suppression()[0])
+    out["ch9/suppression"] = float(na.closed_loop(0.0, reduced=True).suppression().min())
     return out
 
 

@@ -435,8 +435,7 @@ def _ch8_printed(model: WingModel, exact: dict[str, float]) -> Values:
                         np.array([1.0, _p("eq5.1/a1"), _p("eq5.1/a2")]))
     ctrl = dual_loop([1.0, CH5_N_PRINTED], [_p("eq5.8/h1"), _p("eq5.8/h2")], _printed_p510(), CH5_F)
     cl = close_loop(model.state_space(20.0, reduced=True), ctrl, compensator=notch)
-    S = cl.dcgain(["y[0]"], ["delta[0]"])
-    return {"ch8/suppression v=20": float(100 * (1 - S[0, 0]))}
+    return {"ch8/suppression v=20": float(cl.suppression()[0])}
 
 
 @_cause("loop gain read as suppression")

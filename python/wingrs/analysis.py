@@ -23,6 +23,7 @@ import numpy as np
 
 from ._validation import as_int, as_positive, check_kwargs, check_memory
 from .closedloop import ClosedLoop, axis_distances, stability_verdict
+from .design.contract import Design
 from .errors import DesignError, InputError, NumericOverflowError
 from .lti import StateSpace, damping
 from .model import PoleSweep, StabilityBoundary
@@ -36,9 +37,9 @@ def loop_builder(design: Any, reduced: bool | None = None, disturbance: str | No
 
     Parameters
     ----------
-    design : design object or callable
-        An object with ``closed_loop(v, reduced=..., disturbance=...)`` (every wingrs design),
-        or a callable ``v -> ClosedLoop | StateSpace | state matrix`` that builds its own loop.
+    design : Design or callable
+        A :class:`~wingrs.design.Design` (every wingrs design), or a callable
+        ``v -> ClosedLoop | StateSpace | state matrix`` that builds its own loop.
     reduced : bool, optional
         Close designs around the reduced model instead of the full one (default False);
         not accepted with a callable.
@@ -49,7 +50,7 @@ def loop_builder(design: Any, reduced: bool | None = None, disturbance: str | No
     -------
     callable
     """
-    if hasattr(design, "closed_loop"):
+    if isinstance(design, Design):
         red = False if reduced is None else reduced
         if not isinstance(red, bool):
             raise InputError(f"`reduced` must be True or False; got {reduced!r}")
@@ -60,7 +61,7 @@ def loop_builder(design: Any, reduced: bool | None = None, disturbance: str | No
             raise InputError("`reduced` and `disturbance` apply to design objects; a callable builds its own "
                              "closed loop")
         return design
-    raise InputError(f"a design must have a closed_loop(v) method or be a callable v -> closed loop; got "
+    raise InputError(f"a design must be a wingrs.design.Design or a callable v -> closed loop; got "
                      f"{type(design).__name__}")
 
 
@@ -145,10 +146,9 @@ def closed_loop_flutter(design: Any, v_max: float, *, reduced: bool | None = Non
 
     Parameters
     ----------
-    design : design object or callable
-        A design (:class:`~wingrs.design.LeastEffortDesign`, :class:`~wingrs.design.NyquistArrayDesign`,
-        :class:`~wingrs.design.LqgDesign`, anything with ``closed_loop(v, reduced=...)``), fixed at its
-        design speed while the plant speed varies; or a callable ``build(v)`` returning the closed
+    design : Design or callable
+        A design (:class:`~wingrs.design.Design`: least effort, Nyquist array, LQG, static gains, ...),
+        fixed at its design speed while the plant speed varies; or a callable ``build(v)`` returning the closed
         loop (:class:`ClosedLoop`, :class:`StateSpace` or a state matrix) at speed ``v``, which may
         raise :class:`DesignError` where no design exists (gain scheduling).
     v_max : float

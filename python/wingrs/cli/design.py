@@ -38,12 +38,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _matrix(a: Any) -> Any:
-    import numpy as np
-
-    return np.asarray(a).tolist()
-
-
 def plain(obj: Any) -> Any:
     """``obj`` with non-finite floats as None (strict JSON) and numpy scalars as Python numbers."""
     import math
@@ -62,31 +56,19 @@ def plain(obj: Any) -> Any:
 
 
 def design_report(design: Any, method: str, model: Any, flutter: Any) -> dict[str, Any]:
-    """The design as plain data."""
+    """The design as plain data: the model, the method and the design's own :meth:`~wingrs.design.Design.summary`."""
     out: dict[str, Any] = {"model": getattr(model, "name", "wing"), "m": int(model.size), "method": method,
-                           "v": design.v}
-    if method == "least-effort":
-        out.update(design.summary())
-        if design.notch is not None:
-            out["notch"] = design.notch.coefficients()._asdict()
-    else:
-        out.update({"Kp": _matrix(design.Kp), "gains": _matrix(design.gains), "prefilter": _matrix(design.prefilter),
-                    "reduced": design.reduced, "row_dominance": design.array.dominance("row").max_ratio,
-                    "rosenbrock": {"applicable": design.rosenbrock.applicable, "stable": design.rosenbrock.stable,
-                                   "reason": design.rosenbrock.reason},
-                    "stability": design.stability.to_dict()})
+                           "v": design.v, **design.summary()}
     if flutter is not None:
         out["closed_loop_flutter"] = flutter.to_dict()
     return plain(out)
 
 
 def _text(rep: dict[str, Any], design: Any) -> str:
-    lines = [f"{rep['model']}: m = {rep['m']}, {rep['method']} design at v = {rep['v']:g}"]
-    keys = ("k", "h", "P", "K", "H") if rep["method"] == "least-effort" else ("Kp", "gains", "prefilter")
-    if rep["method"] == "least-effort":
-        lines.append(f"x = {rep['x']:g}, b0 = {rep['b0']:.6g}, minimum effort index J = {rep['J_opt']:.6g}")
-    for key in keys:
-        lines.append(f"{key} = {rep[key]}")
+    import numpy as np
+
+    lines = [f"{rep['model']}: m = {rep['m']}, {rep['method']} design at v = {rep['v']:g}", design.describe()]
+    lines += [f"{key} = {plain(np.asarray(val).tolist())}" for key, val in design.gain_table().items()]
     lines.append(f"stability: {design.stability.describe()}")
     if "closed_loop_flutter" in rep:
         fl = rep["closed_loop_flutter"]

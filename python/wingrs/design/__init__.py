@@ -1,10 +1,11 @@
-"""Controller and compensator design: least effort, notch filter and its circuit, Nyquist array, LQG.
+"""Controller and compensator design: least effort, notch filter and its circuit, Nyquist array, LQG,
+static gains.
 
-Holds (re-exports): ``least_effort`` (package: effort index, minimisation, root locus,
-gains, the design), ``notch`` (the compensator and the filter-coefficient order),
-``circuit`` (the active filter), ``nyquist`` (package: array, theorems, design), ``lqg``
-(the LQG baseline) and ``stability`` (a design's verdicts on its design plant and on the
-full plant).
+Holds (re-exports): ``contract`` (:class:`Design`, what every design method returns),
+``least_effort`` (package: effort index, minimisation, root locus, gains, the design), ``notch``
+(the compensator and the filter-coefficient order), ``circuit`` (the active filter), ``nyquist``
+(package: array, theorems, design), ``lqg`` (the LQG baseline), ``static`` (gains a user brings)
+and ``stability`` (a design's verdicts on its design plant and on the full plant).
 """
 
 from .circuit import (
@@ -14,6 +15,7 @@ from .circuit import (
     round_filter,
     synthesize_filter,
 )
+from .contract import Design
 from .least_effort import (
     DistributedGains,
     EffortIndex,
@@ -51,8 +53,12 @@ from .nyquist import (
     rosenbrock_stability,
 )
 from .stability import DesignStability, LoopStability
+from .static import StaticGains, static_gains
 
 __all__ = [
+    "Design",
+    "StaticGains",
+    "static_gains",
     "least_effort",
     "design_wing",
     "LeastEffortDesign",

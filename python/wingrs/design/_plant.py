@@ -1,16 +1,14 @@
 """The plant a design is closed around, and the speed a design is made at.
 
-Holds: :func:`design_plant` (a design's wing model at a speed, full or reduced),
-:func:`design_speed` (the speed argument of a design function, defaulting to the model's) and
-:class:`ClosesAroundModel` (the ``closed_loop`` method of designs with one control law).
+Holds: :func:`design_plant` (a design's wing model at a speed, full or reduced) and
+:func:`design_speed` (the speed argument of a design function, defaulting to the model's).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from .._validation import as_speed, check_kwargs
-from ..closedloop import ClosedLoop, close_loop
+from .._validation import as_speed
 from ..errors import InputError
 from ..lti import StateSpace
 from ..model import WingModel
@@ -49,39 +47,3 @@ def design_speed(model: Any, v: Any) -> float:
                          "-beta v / b are at s = 0 there: the lag states are unobservable and every closed loop "
                          "is marginal); give `v` > 0")
     return vv
-
-
-class ClosesAroundModel:
-    """Mixin for designs with ``model``, ``v`` and ``controller()``: their loop around the wing at any speed."""
-
-    model: WingModel | None
-    v: float | None
-
-    def controller(self) -> Any:  # pragma: no cover - every design defines it
-        """The control law."""
-        raise NotImplementedError
-
-    def closed_loop(self, v: float | None = None, *, reduced: bool = False, disturbance: str = "output",
-                    model: WingModel | None = None, **kwargs: Any) -> ClosedLoop:
-        """The design closed around the wing at speed ``v`` (default: the design speed).
-
-        Parameters
-        ----------
-        v : float, optional
-            Plant speed.
-        reduced : bool, optional
-            Close the loop around the reduced model instead of the full one.
-        disturbance : {"output", "force"}, optional
-            Where disturbances enter.
-        model : WingModel, optional
-            Plant model (default: the design's).
-        **kwargs
-            Unknown keywords raise ``TypeError``.
-
-        Returns
-        -------
-        ClosedLoop
-        """
-        check_kwargs("closed_loop", kwargs)
-        return close_loop(design_plant(self.model, self.v, model, v, reduced), self.controller(),
-                          disturbance=disturbance)

@@ -28,14 +28,15 @@ from ..closedloop import ClosedLoop, DynamicController, close_loop
 from ..errors import DesignError, InputError
 from ..lti import StateSpace
 from ..model import WingModel
-from ._plant import ClosesAroundModel, design_speed
+from ._plant import design_speed
+from .contract import Design
 from .stability import DesignStability, assess_stability
 
 __all__ = ["LqgDesign", "lqg_design", "lqg_for_suppression", "dc_suppression"]
 
 
 @dataclass(frozen=True, eq=False)
-class LqgDesign(ClosesAroundModel, ValueEquality):
+class LqgDesign(Design, ValueEquality):
     """An LQG controller designed on a plant model.
 
     Attributes
@@ -70,6 +71,22 @@ class LqgDesign(ClosesAroundModel, ValueEquality):
         m = B.shape[1]
         return DynamicController(Ak, B @ self.N, self.L, -self.K, self.N, np.zeros((m, m)),
                                  [f"r[{i}]" for i in range(m)], "LQG", {"q": self.q, "rho": self.rho})
+
+    def gain_table(self) -> dict[str, np.ndarray]:
+        """Regulator and estimator gains."""
+        return {"K": self.K, "L": self.L}
+
+    def summary(self) -> dict[str, Any]:
+        """The design as plain data."""
+        return {"q": self.q, "rho": self.rho, "K": self.K.tolist(), "L": self.L.tolist(), "N": self.N.tolist(),
+                "reduced": self.reduced, "states": int(self.plant.A.shape[0]),
+                "stability": None if self.stability is None else self.stability.to_dict()}
+
+    def describe(self) -> str:
+        """The weights and the estimator in one line."""
+        plant = {True: "the reduced plant", False: "the full plant", None: "the given plant"}[self.reduced]
+        return (f"LQR weight q = {self.q:.6g} on the outputs, measurement-noise intensity rho = {self.rho:.6g}, "
+                f"Kalman estimator of {self.plant.A.shape[0]} states on {plant}")
 
 
 def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_bandwidth: float = 0.1,

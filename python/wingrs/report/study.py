@@ -19,6 +19,7 @@ import numpy as np
 
 from ..analysis import closed_loop_flutter, closed_loop_poles
 from ..closedloop import ClosedLoop
+from ..design import Design
 from ..errors import DesignError
 from ..model import PoleSweep, StabilityBoundary, WingModel
 from ..simulate import SummaryResult, TimeResponse
@@ -26,8 +27,7 @@ from ._loops import state_matrices
 from .effort import Margin, RandomEffort, StepEffort, loop_margins, margin_grid, random_effort, step_effort
 from .runs import DisturbanceModel, monte_carlo, steps
 
-__all__ = ["Units", "StudySettings", "DesignStudy", "SweepCell", "ModelStudy", "study_model", "design_gains",
-           "vg_points"]
+__all__ = ["Units", "StudySettings", "DesignStudy", "SweepCell", "ModelStudy", "study_model", "vg_points"]
 
 
 @dataclass(frozen=True)
@@ -177,27 +177,6 @@ class ModelStudy:
         return next(c for c in self.sweep if c.design == design and c.v == v)
 
 
-def design_gains(design: Any) -> dict[str, np.ndarray]:
-    """The gains of a design, by name (for tables).
-
-    Parameters
-    ----------
-    design : object
-        A least-effort, Nyquist-array or LQG design.
-
-    Returns
-    -------
-    dict
-    """
-    names = {"LeastEffortDesign": ("k", "h", "P", "F", "K", "H"), "NyquistArrayDesign": ("Kp", "gains", "prefilter"),
-             "LqgDesign": ("K", "L")}.get(type(design).__name__, ())
-    out = {n: np.atleast_1d(np.asarray(getattr(design, n), dtype=float)) for n in names}
-    notch = getattr(design, "notch", None)
-    if notch is not None:
-        out["notch (b1, b2, a1, a2)"] = np.array([notch.b1, notch.b2, notch.a1, notch.a2])
-    return out
-
-
 def vg_points(sweep: PoleSweep) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Speed, damping ratio and frequency of every oscillatory pole (upper half plane) of a sweep.
 
@@ -227,7 +206,7 @@ def _suppression(loop: ClosedLoop) -> np.ndarray:
     return loop.suppression() if loop.is_stable() else np.full(len(loop.delta_labels), np.nan)
 
 
-def _design_study(label: str, design: Any, s: StudySettings, lags: bool = False) -> DesignStudy:
+def _design_study(label: str, design: Design, s: StudySettings, lags: bool = False) -> DesignStudy:
     build = _closer(design, s.reduced)
     loop = build(s.v_design)
     inputs = list(loop.controller.references) + loop.delta_labels
@@ -249,7 +228,7 @@ def _design_study(label: str, design: Any, s: StudySettings, lags: bool = False)
         for k in vs_m:
             vs_m[k].append(mm[k].alpha)
     margins = loop_margins(loop, force(s.v_design), margin_grid(loop.poles()))
-    return DesignStudy(label, design, design_gains(design), loop, _suppression(loop), resp,
+    return DesignStudy(label, design, design.gain_table(), loop, _suppression(loop), resp,
                        step_effort(resp, forces, loop.delta_labels), vg, flutter, margins, mspeeds,
                        {k: np.array(v) for k, v in vs_m.items()})
 

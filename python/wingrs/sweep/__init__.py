@@ -55,10 +55,10 @@ def sweep(designs: Mapping[str, Any], velocities: Any, runs: int = 1000, t_end: 
 
     Parameters
     ----------
-    designs : mapping of str to design
-        Objects with ``closed_loop(v, reduced=..., disturbance=...)`` (least-effort,
-        Nyquist-array and LQG designs) or callables ``v -> ClosedLoop`` (their rows say
-        ``plant = disturbance = "custom"``: they build their own loops).
+    designs : mapping of str to Design or callable
+        :class:`~wingrs.design.Design` objects (least effort, Nyquist array, LQG, static gains, ...)
+        or callables ``v -> ClosedLoop`` (their rows say ``plant = disturbance = "custom"``: they build
+        their own loops).
     velocities : array_like
         Plant speeds.
     runs : int, optional

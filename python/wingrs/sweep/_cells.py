@@ -24,6 +24,7 @@ import numpy as np
 from .._validation import as_int
 from ..analysis import loop_builder
 from ..closedloop import ClosedLoop
+from ..design.contract import Design
 from ..errors import InputError, NumericOverflowError, SimulationWarning
 from ..lti import StateSpace
 from ..simulate import WhiteNoise, simulate_summary
@@ -178,9 +179,9 @@ def build_cells(designs: Mapping[str, Any], vs: np.ndarray, reduced: bool, place
     """Every design's closed loop at every speed, in the table's order (design-major)."""
     cells = []
     for name, design in designs.items():
-        custom = not hasattr(design, "closed_loop")
+        custom = not isinstance(design, Design)
         if custom and not callable(design):
-            raise InputError(f"design {name!r} in `designs` must have a closed_loop(v) method or be a callable "
+            raise InputError(f"design {name!r} in `designs` must be a wingrs.design.Design or a callable "
                              f"v -> ClosedLoop; got {type(design).__name__}")
         build = loop_builder(design) if custom else loop_builder(design, reduced, placement)
         plant, place = ("custom", "custom") if custom else ("reduced" if reduced else "full", placement)

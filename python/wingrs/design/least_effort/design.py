@@ -19,6 +19,7 @@ from ..._validation import as_int, as_matrix, as_positive, as_real, as_real_arra
 from ..._warnings import warn_user
 from ...closedloop import (
     ClosedLoop,
+    Compensator,
     StaticController,
     close_loop,
     conventional,
@@ -30,6 +31,7 @@ from ...errors import DesignError, DesignWarning, InputError
 from ...lti import TransferMatrix, damping
 from ...model import WingModel
 from .._plant import design_plant, design_speed
+from ..contract import Design
 from ..notch import NotchDesign, compensated_plant
 from ..stability import DesignStability, assess_stability
 from .effort import EffortIndex, effort_index, first_degree_numerator, index_of, inner_gains, q_matrix
@@ -43,7 +45,7 @@ _STRUCTURES = ("inner", "dual", "conventional")
 
 
 @dataclass(frozen=True, eq=False)
-class LeastEffortDesign(ValueEquality):
+class LeastEffortDesign(Design, ValueEquality):
     """A least-effort dual-loop design and everything it was built from.
 
     Attributes
@@ -183,9 +185,13 @@ class LeastEffortDesign(ValueEquality):
         plant = design_plant(self.model, self.v, model, v, reduced)
         return self._close(plant, structure, disturbance, extra_outputs, with_notch=True)
 
+    def compensator(self) -> Compensator | None:
+        """The notch compensator (None without a notch)."""
+        return None if self.notch is None else self.notch.compensator
+
     def _close(self, plant: Any, structure: str, disturbance: str, extra_outputs: Any,
                with_notch: bool) -> ClosedLoop:
-        comp = self.notch.compensator if (with_notch and self.notch is not None) else None
+        comp = self.compensator() if with_notch else None
         extras = dict(extra_outputs or {})
         m = len(self.h)
         norm_k = float(np.sqrt(self.k @ self.k))
@@ -193,6 +199,20 @@ class LeastEffortDesign(ValueEquality):
             extras.setdefault(f"inner_index[{j}]", norm_k * self.h[j] * np.eye(m)[j])
         return close_loop(plant, self.controller(structure), compensator=comp, disturbance=disturbance,
                           extra_outputs=extras)
+
+    def gain_table(self) -> dict[str, np.ndarray]:
+        """Inner-loop, outer-loop and conventional gains, and the notch's coefficients (b1, b2, a1, a2)."""
+        out = {n: np.atleast_1d(np.asarray(getattr(self, n), dtype=float)) for n in ("k", "h", "P", "F", "K", "H")}
+        if self.notch is not None:
+            nt = self.notch
+            out["notch (b1, b2, a1, a2)"] = np.array([nt.b1, nt.b2, nt.a1, nt.a2])
+        return out
+
+    def describe(self) -> str:
+        """The zero, the root-locus gain, the gain ratio and the effort index in one line."""
+        notch = "" if self.notch is None else ", behind a notch compensator"
+        n = f"gain ratio n = {self.n:.6g}" if np.isfinite(self.n) else f"input direction k = {np.round(self.k, 6)}"
+        return f"x = {self.x:g}, b0 = {self.b0:.6g}, {n}, minimum effort index J = {self.J.J_opt:.6g}{notch}"
 
     def summary(self) -> dict[str, Any]:
         """The design as plain data."""
@@ -203,6 +223,7 @@ class LeastEffortDesign(ValueEquality):
             "P": self.P.tolist(), "K": self.K.tolist(), "H": self.H.tolist(), "J_opt": self.J.J_opt,
             "inner_poles": [[float(p.real), float(p.imag)] for p in self.inner_poles],
             "inner_damping": zeta.tolist(),
+            "notch": None if self.notch is None else self.notch.coefficients()._asdict(),
             "stability": None if self.stability is None else self.stability.to_dict(),
         }
 

@@ -16,7 +16,8 @@ from ...closedloop import ClosedLoop, StaticController, close_loop, multi_loop
 from ...errors import DesignError, InputError, NumericOverflowError
 from ...lti import StateSpace, TransferMatrix
 from ...model import WingModel
-from .._plant import ClosesAroundModel, design_speed
+from .._plant import design_speed
+from ..contract import Design
 from ..stability import DesignStability, assess_stability
 from .array import NyquistArray, evaluate, nyquist_array
 from .theorems import RosenbrockStability, rosenbrock_stability
@@ -25,7 +26,7 @@ __all__ = ["NyquistArrayDesign", "nyquist_design"]
 
 
 @dataclass(frozen=True, eq=False)
-class NyquistArrayDesign(ClosesAroundModel, ValueEquality):
+class NyquistArrayDesign(Design, ValueEquality):
     """Precompensator and proportional loops of the Nyquist-array design (equations 6.2, 6.3).
 
     Attributes
@@ -64,6 +65,27 @@ class NyquistArrayDesign(ClosesAroundModel, ValueEquality):
     def controller(self) -> StaticController:
         """``u = K_p diag(k) (kr r - y)``."""
         return multi_loop(self.Kp, self.gains, self.prefilter)
+
+    def gain_table(self) -> dict[str, np.ndarray]:
+        """Precompensator ``K_p``, loop gains and reference gains."""
+        return {"Kp": self.Kp, "gains": self.gains, "prefilter": self.prefilter}
+
+    def summary(self) -> dict[str, Any]:
+        """The design as plain data."""
+        ros = self.rosenbrock
+        return {"Kp": self.Kp.tolist(), "gains": self.gains.tolist(), "prefilter": self.prefilter.tolist(),
+                "reduced": self.reduced, "row_dominance": self.array.dominance("row").max_ratio,
+                "rosenbrock": {"applicable": ros.applicable, "stable": ros.stable, "reason": ros.reason},
+                "stability": None if self.stability is None else self.stability.to_dict()}
+
+    def describe(self) -> str:
+        """Precompensator, loop gains and Rosenbrock's verdict in one line."""
+        plant = {True: "the reduced plant", False: "the full plant", None: "the given plant"}[self.reduced]
+        ros = self.rosenbrock
+        verdict = (f"Rosenbrock's theorem does not apply ({ros.reason})" if not ros.applicable else
+                   f"Rosenbrock's theorem: {'stable' if ros.stable else 'unstable'} on the design plant")
+        return (f"precompensator G(0)^-1 on {plant}, loop gains {np.round(self.gains, 6).tolist()}, reference gains "
+                f"{np.round(self.prefilter, 6).tolist()}; {verdict}")
 
 
 def _state_space(plant: Any) -> StateSpace:

@@ -96,3 +96,38 @@ def test_cli_user_error_has_no_traceback_in_a_real_process():
     res = subprocess.run([sys.executable, "-m", "wingrs.cli", "sweep", "--thesis", "--out", "x.xlsx"],
                          capture_output=True, text=True)
     assert res.returncode == 2 and res.stderr.strip().count("\n") == 0 and "xlsx" in res.stderr
+
+
+def test_design_lqg_by_weight_and_by_target_equals_the_library(capsys):
+    from wingrs.design import lqg_design
+
+    wing = wingrs.thesis.wing()
+    assert main(["design", "--thesis", "--method", "lqg", "--lqg-q", "1e4", "--reduced", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    want = lqg_design(wing.state_space(0.0, reduced=True), 1e4, model=wing, v=0.0, reduced=True)
+    np.testing.assert_array_equal(rep["K"], want.K)
+    np.testing.assert_array_equal(rep["L"], want.L)
+    assert rep["method"] == "lqg" and rep["reduced"] is True and rep["q"] == 1e4
+    assert main(["design", "--thesis", "--method", "lqg", "--lqg-suppression", "55", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    d = lqg_design(wing.state_space(0.0), rep["q"], model=wing, v=0.0, reduced=False)
+    assert float(np.mean(d.closed_loop(0.0).suppression())) == pytest.approx(55.0, abs=1e-6)
+
+
+def test_sweep_lqg_matches_the_least_effort_suppression(tmp_path):
+    """Without --lqg-q the LQG weight gives the least-effort loop's mean suppression (and its Ss)."""
+    out = tmp_path / "s.csv"
+    assert main(["sweep", "--thesis", "--designs", "lqg", "least-effort", "--velocities", "0", "--runs", "4",
+                 "--t-end", "0.1", "--out", str(out), "--quiet"]) == 0
+    df = pd.read_csv(out)
+    assert list(df.design) == ["lqg", "least-effort"]
+    le, lq = df.iloc[1], df.iloc[0]
+    assert (lq.suppression_0 + lq.suppression_1) / 2 == pytest.approx((le.suppression_0 + le.suppression_1) / 2,
+                                                                      abs=1e-6)
+
+
+def test_a_flag_of_another_method_is_refused(capsys):
+    assert main(["design", "--thesis", "--method", "nyquist-array", "--x", "3"]) == 2
+    assert "--x is a flag of the least-effort design; it does not apply to nyquist-array" in capsys.readouterr().err
+    assert main(["design", "--thesis", "--method", "lqg", "--lqg-q", "1", "--lqg-suppression", "50"]) == 2
+    assert "not allowed with argument" in capsys.readouterr().err  # an exclusive group

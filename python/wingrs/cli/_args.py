@@ -2,9 +2,9 @@
 
 Holds: argparse types that refuse a bad value with a message naming it (argparse adds the
 flag), :func:`add_model_arguments` / :func:`load_model` (``--model FILE`` or ``--thesis``;
-loading is this one call), :func:`add_design_arguments` / :func:`build_design` (the
-least-effort and Nyquist-array choices), and :func:`check_output` (an output path checked
-before any long work).
+loading is this one call), :func:`add_design_arguments` / :func:`build_designs` (the flags of
+every method of :mod:`wingrs.design.registry`, read from its entries, and the designs they
+ask for), and :func:`check_output` (an output path checked before any long work).
 """
 
 from __future__ import annotations
@@ -16,8 +16,9 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["positive_int", "nonneg_int", "finite_float", "positive_float", "nonneg_float", "unit_interval",
-           "open_unit", "lhp_pole", "add_model_arguments", "load_model", "add_design_arguments", "build_design",
-           "check_output", "UsageError", "as_flags", "FLAGS"]
+           "open_unit", "lhp_pole", "add_model_arguments", "load_model", "add_design_arguments", "build_designs",
+           "design_choices", "check_method_flags", "check_output", "UsageError", "as_flags", "flags", "FLAGS",
+           "KIND_TYPES"]
 
 
 class UsageError(Exception):
@@ -148,109 +149,146 @@ def check_output(text: str | None, flag: str, suffixes: tuple[str, ...]) -> Path
     return path
 
 
+#: The type of each kind of method option (:data:`wingrs.design.registry.OPTION_KINDS`).
+KIND_TYPES = {"number": finite_float, "positive": positive_float, "nonnegative": nonneg_float,
+              "fraction": unit_interval, "open-fraction": open_unit, "count": positive_int, "index": nonneg_int,
+              "pole": lhp_pole}
+
+
 def add_design_arguments(p: argparse.ArgumentParser) -> None:
-    """The flags of the least-effort and Nyquist-array designs."""
+    """``--v``, ``--reduced`` and the flags of every registered design method, one group per method."""
+    from ..design.registry import METHODS
+
     p.add_argument("--v", type=nonneg_float, default=None,
                    help="design speed (default: the model's design speed, else 0)")
     p.add_argument("--reduced", action="store_true",
                    help="close every loop around the reduced model (default: the full model); the Nyquist "
-                        "array is then also designed on it")
-    le = p.add_argument_group("least effort")
-    le.add_argument("--x", type=finite_float, help="controller zero at s = -x (required for least effort)")
-    b = le.add_mutually_exclusive_group()
-    b.add_argument("--b0", type=positive_float, help="root-locus gain of b(s) = b0 (s + x)")
-    b.add_argument("--zeta", type=open_unit, help="choose b0 so that a root-locus branch reaches this damping")
-    le.add_argument("--branch", type=nonneg_int, default=None,
-                    help="root-locus branch for --zeta (0, the default: the least damped open-loop pair)")
-    le.add_argument("--n", type=finite_float, nargs="+", help="gain ratios (m - 1 values; default: least effort)")
-    le.add_argument("--ss", type=finite_float, nargs="+", metavar="S",
-                    help="steady state r -> y, m*m values row by row (default: the identity)")
-    le.add_argument("--f", type=unit_interval, nargs="+", metavar="F",
-                    help="outer feedback gain(s), one or m values in [0, 1) (default 0)")
-    le.add_argument("--notch-poles", type=lhp_pole, nargs=2, metavar="P",
-                    help="add a notch on the least damped pair with these two poles (e.g. -12.5 -13)")
-    le.add_argument("--starts", type=positive_int, default=25, help="descents of the m >= 3 search (default 25)")
-    le.add_argument("--search-seed", type=nonneg_int, default=0,
-                    help="seed of the sampled directions of the m >= 4 search (default 0)")
-    na = p.add_argument_group("Nyquist array")
-    na.add_argument("--gains", type=positive_float, nargs="+", help="loop gains, one or m values (default 1)")
+                        "array and LQG are then also designed on it")
+    users: dict[str, list[str]] = {}
+    for method in METHODS.values():
+        for opt in method.options:
+            users.setdefault(opt.flag, []).append(method.label)
+    added: set[str] = set()
+    for method in METHODS.values():
+        group = p.add_argument_group(method.label, method.summary)
+        exclusive: dict[str, Any] = {}
+        for opt in method.options:
+            if opt.flag in added:
+                continue
+            added.add(opt.flag)
+            where = group
+            if opt.group:
+                if opt.group not in exclusive:
+                    exclusive[opt.group] = group.add_mutually_exclusive_group()
+                where = exclusive[opt.group]
+            nargs = None if opt.values is None else (opt.values if isinstance(opt.values, int) else "+")
+            text = opt.help + (" (required)" if opt.required else "")
+            if len(users[opt.flag]) > 1:
+                text += f" (for {', '.join(users[opt.flag])})"
+            where.add_argument(opt.flag, dest=_dest(opt.flag), type=KIND_TYPES[opt.kind], nargs=nargs, default=None,
+                               metavar=opt.metavar or opt.flag[2:].upper().replace("-", "_"), help=text)
 
 
-#: Library argument names and the flags that set them (to name the flag in an error).
-FLAGS = {"x": "--x", "b0": "--b0", "zeta": "--zeta", "branch": "--branch", "n": "--n", "Ss": "--ss", "F": "--f",
-         "poles": "--notch-poles", "starts": "--starts", "seed": "--search-seed", "v": "--v", "gains": "--gains",
-         "v_max": "--v-max", "runs": "--runs", "t_end": "--t-end", "dt": "--dt", "hold": "--hold",
-         "velocities": "--velocities", "q": "--lqg-q", "results": "--results", "chunk_runs": "--chunk-runs",
-         "retries": "--retries"}
+def _dest(flag: str) -> str:
+    """The namespace attribute of a method option (kept apart from the subcommand's own flags)."""
+    return "method_" + flag[2:].replace("-", "_")
+
+
+#: Library argument names and the flags that set them (to name the flag in an error), besides the design
+#: methods' options (:func:`flags`).
+FLAGS = {"v": "--v", "v_max": "--v-max", "runs": "--runs", "t_end": "--t-end", "dt": "--dt", "hold": "--hold",
+         "velocities": "--velocities", "results": "--results", "chunk_runs": "--chunk-runs", "retries": "--retries"}
+
+
+def flags() -> dict[str, str]:
+    """Library argument name -> flag, the design methods' options included."""
+    from ..design.registry import METHODS
+
+    out = {name: opt.flag for m in METHODS.values() for opt in m.options for name in (opt.keyword, *opt.also)}
+    return {**out, **FLAGS}
 
 
 def as_flags(exc: Exception) -> UsageError:
     """A library error whose message names arguments (```name```) restated with the flags that set them."""
     msg = str(exc)
-    for name, flag in FLAGS.items():
+    for name, flag in flags().items():
         msg = msg.replace(f"`{name}`", flag)
     return UsageError(msg)
 
 
-def _thesis_defaults(args: argparse.Namespace, method: str) -> dict[str, Any]:
-    from ..thesis import cases
-
-    if method == "least-effort":
-        return {"x": cases.CH5_X, "b0": cases.CH5_B0, "Ss": cases.CH5_SS, "F": cases.CH5_F,
-                "notch_poles": cases.NOTCH_POLES}
-    return {"gains": cases.NA_GAINS, "reduced": True}
-
-
-def _matrix(values: list[float] | None, m: int, flag: str) -> Any:
+def _counted(values: list[Any], opt: Any, m: int) -> Any:
+    """A flag's values shaped as the option says (one value, that many, one or m, m - 1, an m x m matrix)."""
     import numpy as np
 
-    if values is None:
-        return None
-    if len(values) != m * m:
-        raise UsageError(f"{flag}: needs {m * m} values ({m} x {m}, row by row); got {len(values)}")
-    return np.array(values).reshape(m, m)
+    n = len(values) if isinstance(values, list) else 1
+    if opt.values is None or isinstance(opt.values, int):
+        return tuple(values) if isinstance(values, list) else values
+    if opt.values == "m":
+        if n not in (1, m):
+            raise UsageError(f"{opt.flag}: needs 1 or {m} values for this {m}-DOF model; got {n}")
+        return values[0] if n == 1 else list(values)
+    if opt.values == "m-1":
+        if n != m - 1:
+            raise UsageError(f"{opt.flag}: needs {m - 1} value(s) for this {m}-DOF model; got {n}")
+        return list(values)
+    if n != m * m:
+        raise UsageError(f"{opt.flag}: needs {m * m} values ({m} x {m}, row by row); got {n}")
+    return np.array(values, dtype=float).reshape(m, m)
 
 
-def _vector(values: list[float] | None, m: int, flag: str) -> Any:
-    if values is None or len(values) == 1:
-        return None if values is None else values[0]
-    if len(values) != m:
-        raise UsageError(f"{flag}: needs 1 or {m} values for this {m}-DOF model; got {len(values)}")
-    return list(values)
+def check_method_flags(args: argparse.Namespace, methods: list[Any]) -> None:
+    """Refuse a method flag that none of the chosen methods takes (it would be silently ignored)."""
+    from ..design.registry import METHODS
+
+    used = {opt.flag for m in methods for opt in m.options}
+    for m in METHODS.values():
+        for opt in m.options:
+            if opt.flag not in used and getattr(args, _dest(opt.flag)) is not None:
+                names = ", ".join(x.name for x in methods)
+                raise UsageError(f"{opt.flag} is a flag of the {m.name} design; it does not apply to {names}")
 
 
-def design_choices(args: argparse.Namespace, method: str, m: int) -> dict[str, Any]:
-    """The design's keyword arguments from the flags (thesis values under ``--thesis`` where a flag is absent)."""
-    base = _thesis_defaults(args, method) if args.thesis else {}
-    if method == "least-effort":
-        c = {"x": args.x, "b0": args.b0, "zeta": args.zeta, "Ss": _matrix(args.ss, m, "--ss"),
-             "F": _vector(args.f, m, "--f"), "notch_poles": args.notch_poles}
-        if args.zeta is not None:
-            base.pop("b0", None)
-        out = {k: (v if v is not None else base.get(k)) for k, v in c.items()}
-        if out["x"] is None:
-            raise UsageError("--x is required for the least-effort design (the controller zero at s = -x)")
-        if out["b0"] is None and out["zeta"] is None:
-            raise UsageError("give --b0 or --zeta for the least-effort design")
-        if args.n is not None and len(args.n) != m - 1:
-            raise UsageError(f"--n: needs {m - 1} gain ratio(s) for this {m}-DOF model; got {len(args.n)}")
-        out.update(branch=args.branch, n=None if args.n is None else (args.n[0] if m == 2 else args.n),
-                   starts=args.starts, seed=args.search_seed)
-        return out
-    gains = _vector(args.gains, m, "--gains")
-    return {"gains": gains if gains is not None else base.get("gains"),
-            "reduced": bool(args.reduced or base.get("reduced", False))}
+def design_choices(args: argparse.Namespace, method: Any, m: int) -> dict[str, Any]:
+    """The builder's choices from the flags: given flags, else (under ``--thesis``) the thesis's choice, else the
+    option's default; an option left out of an exclusive group given elsewhere keeps no default."""
+    base = _thesis_choices(method.name) if args.thesis else {}
+    given = {opt.keyword: _counted(getattr(args, _dest(opt.flag)), opt, m) for opt in method.options
+             if getattr(args, _dest(opt.flag)) is not None}
+    taken = {opt.group for opt in method.options if opt.group and opt.keyword in given}
+    out: dict[str, Any] = {}
+    for opt in method.options:
+        if opt.keyword in given:
+            out[opt.keyword] = given[opt.keyword]
+        elif opt.group and opt.group in taken:
+            out[opt.keyword] = None
+        else:
+            out[opt.keyword] = base.get(opt.keyword, opt.default)
+        if opt.required and out[opt.keyword] is None:
+            raise UsageError(f"{opt.flag} is required for the {method.name} design ({opt.help})")
+    out["reduced"] = bool(args.reduced or base.get("reduced", False))
+    return out
 
 
-def build_design(model: Any, method: str, choices: dict[str, Any], v: float | None) -> Any:
-    """The design the choices describe, on ``model`` at speed ``v``."""
-    from ..design import design_wing, notch_compensator, nyquist_design
+def _thesis_choices(name: str) -> dict[str, Any]:
+    from ..thesis.cases import METHOD_CHOICES
 
-    if method == "nyquist-array":
-        return nyquist_design(model=model, v=v, gains=choices["gains"], reduced=choices["reduced"])
-    c = dict(choices)
-    poles = c.pop("notch_poles")
-    notch = None if poles is None else notch_compensator(model, v, poles=poles)
-    F = 0.0 if c.get("F") is None else c.pop("F")
-    c.pop("F", None)
-    return design_wing(model, v, notch=notch, F=F, **c)
+    return dict(METHOD_CHOICES.get(name, {}))
+
+
+def build_designs(args: argparse.Namespace, model: Any, names: list[str]) -> dict[str, Any]:
+    """The designs the flags ask for, by name: built in the registry's order (a method may use one built
+    before it, as LQG matches least effort), returned in the order asked."""
+    from ..design.registry import METHODS, design_method
+    from ..errors import WingrsError
+
+    methods = [design_method(n) for n in names]
+    check_method_flags(args, methods)
+    choices = {m.name: design_choices(args, m, model.size) for m in methods}
+    built: dict[str, Any] = {}
+    for name, method in METHODS.items():
+        if name in choices:
+            try:
+                built[name] = method.build(model, args.v, choices[name], dict(built))
+            except WingrsError as exc:
+                raise as_flags(exc) from None
+    return {n: built[n] for n in names}

@@ -1,4 +1,4 @@
-"""``wingrs design``: a least-effort or Nyquist-array design on a wing model, printed or written as JSON.
+"""``wingrs design``: a design of any registered method on a wing model, printed or written as JSON.
 
 Holds: the subcommand's parser and :func:`run`.
 """
@@ -10,26 +10,17 @@ import json
 import sys
 from typing import Any
 
-from ._args import (
-    add_design_arguments,
-    add_model_arguments,
-    as_flags,
-    build_design,
-    check_output,
-    design_choices,
-    load_model,
-    positive_float,
-)
+from ._args import add_design_arguments, add_model_arguments, build_designs, check_output, load_model, positive_float
 from ._common import EXIT_OK
-
-METHODS = ("least-effort", "nyquist-array")
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the subcommand."""
-    p = sub.add_parser("design", help="design a least-effort or Nyquist-array controller for a wing model")
+    from ..design.registry import METHODS
+
+    p = sub.add_parser("design", help="design a controller for a wing model (--method " + ", ".join(METHODS) + ")")
     add_model_arguments(p)
-    p.add_argument("--method", required=True, choices=METHODS, help="the design method")
+    p.add_argument("--method", required=True, choices=list(METHODS), help="the design method")
     add_design_arguments(p)
     p.add_argument("--v-max", type=positive_float, default=None,
                    help="also search the closed-loop flutter speed up to this speed")
@@ -79,15 +70,9 @@ def _text(rep: dict[str, Any], design: Any) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Check every flag and the output path, then design."""
-    from ..errors import InputError
-
     out = check_output(args.out, "--out", (".json",))
     model = load_model(args)
-    choices = design_choices(args, args.method, model.size)
-    try:
-        design = build_design(model, args.method, choices, args.v)
-    except InputError as exc:
-        raise as_flags(exc) from None
+    design = build_designs(args, model, [args.method])[args.method]
     flutter = None
     if args.v_max is not None:
         from ..analysis import closed_loop_flutter

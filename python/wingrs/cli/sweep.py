@@ -14,9 +14,8 @@ from ._args import (
     add_design_arguments,
     add_model_arguments,
     as_flags,
-    build_design,
+    build_designs,
     check_output,
-    design_choices,
     load_model,
     nonneg_float,
     nonneg_int,
@@ -25,18 +24,17 @@ from ._args import (
 )
 from ._common import EXIT_OK
 
-DESIGNS = ("least-effort", "nyquist-array", "lqg")
-
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the subcommand."""
+    from ..design.registry import METHODS
+
     w = sub.add_parser("sweep", help="Monte Carlo sweep of designs x speeds on a wing model, as CSV or Parquet")
     add_model_arguments(w)
-    w.add_argument("--designs", nargs="+", choices=DESIGNS, default=list(DESIGNS))
+    default = [name for name, m in METHODS.items() if m.default]
+    w.add_argument("--designs", nargs="+", choices=list(METHODS), default=default,
+                   help=f"the design methods (default: {' '.join(default)})")
     add_design_arguments(w)
-    w.add_argument("--lqg-q", type=positive_float, default=None,
-                   help="LQG output weight (default: the weight that matches the least-effort design's mean "
-                        "steady-state suppression, which needs least-effort among --designs)")
     w.add_argument("--velocities", type=nonneg_float, nargs="+", default=None,
                    help="plant speeds (default: under --thesis the speeds of the thesis chapters 7-9, "
                         "0 5 10 15 20; for a model file 5 speeds over its speed_range)")
@@ -85,39 +83,6 @@ def _connect(args: argparse.Namespace) -> Any:
         return Client(args.scheduler, timeout="5s")
     except (OSError, TimeoutError, ValueError) as exc:
         raise UsageError(f"--scheduler: cannot reach the dask scheduler at {args.scheduler} ({exc})") from None
-
-
-def _designs(args: argparse.Namespace, model: Any) -> dict[str, Any]:
-    from ..design import dc_suppression, lqg_design, lqg_for_suppression
-    from ..design._plant import design_speed
-
-    out: dict[str, Any] = {}
-    m = model.size
-    wants_le = "least-effort" in args.designs
-    if "lqg" in args.designs and args.lqg_q is None and not wants_le:
-        raise UsageError("--lqg-q is required for the lqg design unless least-effort is among --designs")
-    choices = {name: design_choices(args, name, m) for name in ("least-effort", "nyquist-array")
-               if name in args.designs or (name == "least-effort" and "lqg" in args.designs and args.lqg_q is None)}
-    le: Any = build_design(model, "least-effort", choices["least-effort"], args.v) if "least-effort" in choices \
-        else None
-    for name in args.designs:
-        if name == "least-effort":
-            out[name] = le
-        elif name == "nyquist-array":
-            out[name] = build_design(model, name, choices[name], args.v)
-        elif args.lqg_q is not None:
-            v = design_speed(model, args.v)
-            plant = model.state_space(v, reduced=args.reduced)
-            out[name] = lqg_design(plant, args.lqg_q, model=model, v=v, reduced=args.reduced,
-                                   Ss=None if le is None else le.Ss)
-        else:
-            loop = le.closed_loop(reduced=args.reduced)
-            if loop.verdict() != "stable":
-                raise UsageError(f"--lqg-q is required: the least-effort loop is {loop.verdict()}, so its "
-                                 "steady-state suppression (the LQG target) does not exist")
-            target = float(dc_suppression(loop).mean())
-            out[name] = lqg_for_suppression(target, model, le.v, reduced=args.reduced, Ss=le.Ss)
-    return out
 
 
 class _Log:
@@ -188,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
     client = _connect(args)
     try:
         try:
-            designs = _designs(args, model)
+            designs = build_designs(args, model, list(dict.fromkeys(args.designs)))
             noise = WhiteNoise({f"delta[{i}]": args.std for i in range(model.size)}, hold=args.hold)
             with _Log(not args.quiet):
                 df = sweep(designs, velocities, runs=args.runs, t_end=args.t_end, dt=args.dt,

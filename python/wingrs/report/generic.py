@@ -1,7 +1,8 @@
 """The report's choices for a user's wing: its default designs and study settings, in one place.
 
-Holds: :func:`default_designs` (least effort, Nyquist array and LQG designs for any model,
-each skipped with its reason where it does not apply) and :func:`default_settings`. These
+Holds: :func:`default_designs` (the report default of every method of
+:mod:`wingrs.design.registry` that has one, each skipped with its reason where it does not
+apply), :func:`report_choices` and :func:`default_settings`. These
 are choices of ``wingrs report``, not library defaults: pass your own designs and
 :class:`~wingrs.report.study.StudySettings` to :func:`wingrs.report.model_report`.
 """
@@ -12,25 +13,28 @@ from typing import Any
 
 import numpy as np
 
+from ..design.registry import METHODS
 from ..errors import DesignError, InputError
 from ..model import WingModel
 from .runs import DisturbanceModel
 from .study import StudySettings, Units
 
-__all__ = ["default_designs", "default_settings", "REPORT_CHOICES"]
+__all__ = ["default_designs", "default_settings", "report_choices"]
 
-#: The designs ``wingrs report`` makes when none are given.
-REPORT_CHOICES = {
-    "least effort": "m = 2 only: zero at s = -1, b0 for a closed-loop damping of 0.5 on the least damped branch, "
-                    "the optimal gain ratio, Ss = I, f = 0",
-    "Nyquist array": "precompensator G(0)^-1, loop gains 0.1 on every channel, reference gain for unit DC gain",
-    "LQG": "LQR weight q = 1e4 on the deflections, control weight rho = 1e-4, Kalman estimator with a 0.1 rad/s "
-           "output-disturbance model",
-}
+def report_choices() -> dict[str, str]:
+    """The designs ``wingrs report`` makes when none are given: label -> the choices, in one sentence.
+
+    Every method of :mod:`wingrs.design.registry` with a report default (its ``report``), in its order.
+
+    Returns
+    -------
+    dict
+    """
+    return {m.label: m.report_choice for m in METHODS.values() if m.report is not None}
 
 
 def default_designs(model: WingModel, v: float = 0.0) -> tuple[dict[str, Any], dict[str, str]]:
-    """The designs of :data:`REPORT_CHOICES` on ``model`` at speed ``v``.
+    """The report's default design of every registered method (:func:`report_choices`) on ``model`` at ``v``.
 
     Parameters
     ----------
@@ -44,27 +48,15 @@ def default_designs(model: WingModel, v: float = 0.0) -> tuple[dict[str, Any], d
     designs, skipped : dict
         Label -> design, and label -> why it was not made.
     """
-    from ..design import design_wing, nyquist_design
-    from ..design.lqg import lqg_design
-
-    m = model.size
-    makers = {
-        "least effort": lambda: design_wing(model, v, x=1.0, zeta=0.5, Ss=np.eye(m), F=0.0) if m == 2 else None,
-        "Nyquist array": lambda: nyquist_design(model=model, v=v, gains=(0.1,) * m),
-        "LQG": lambda: lqg_design(model.state_space(v, reduced=True), 1e4, model=model, v=v),
-    }
     designs: dict[str, Any] = {}
     skipped: dict[str, str] = {}
-    for label, make in makers.items():
-        try:
-            d = make()
-        except (DesignError, InputError) as exc:
-            skipped[label] = str(exc)
+    for method in METHODS.values():
+        if method.report is None:
             continue
-        if d is None:
-            skipped[label] = f"the exact least-effort search is for m = 2 (this model has m = {m})"
-        else:
-            designs[label] = d
+        try:
+            designs[method.label] = method.report(model, v)
+        except (DesignError, InputError) as exc:
+            skipped[method.label] = str(exc)
     return designs, skipped
 
 

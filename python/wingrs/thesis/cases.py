@@ -45,6 +45,7 @@ __all__ = [
     "NOTCH_POLES",
     "NA_GAINS",
     "FILTER_COMPONENTS",
+    "METHOD_CHOICES",
 ]
 
 #: Section 4.2 choices: zero at -0.1, root-locus gain 1.0969e4 / 0.057587 (relative to Delta_0).
@@ -66,6 +67,12 @@ FILTER_COMPONENTS = {"C1": 20e-6, "C2": 20e-6, "R2": 5e3, "R5": 10e3, "R7": 9.84
 SPEEDS = (0.0, 5.0, 10.0, 15.0, 20.0)
 #: Gain ratios compared in figure 8.2 (besides the optimum).
 ENERGY_RATIOS = (0.3, CH5_N_PRINTED, 0.4)
+#: The thesis's choices for the design methods of :mod:`wingrs.design.registry` (method name -> the builder's
+#: keywords): ``wingrs design --thesis`` and ``wingrs sweep --thesis`` use them for every flag not given.
+METHOD_CHOICES = {
+    "least-effort": {"x": CH5_X, "b0": CH5_B0, "Ss": CH5_SS, "F": CH5_F, "notch_poles": NOTCH_POLES},
+    "nyquist-array": {"gains": NA_GAINS, "reduced": True},
+}
 
 
 def wing() -> WingModel:

@@ -60,7 +60,7 @@ API_MODULES = [
     ("wingrs.models", "Standard models with published answers: typical sections, the NLEVP wing."),
     ("wingrs.aero", "Unsteady aerodynamics (Theodorsen, rational-function fits, p-k and k methods) and gusts."),
     ("wingrs.design", "Least effort, the notch compensator and its circuit, the Nyquist array, LQG."),
-    ("wingrs.analysis", "Closed-loop flutter and modal analysis."),
+    ("wingrs.analysis", "Closed-loop flutter (fixed and scheduled), modes, disk margins, state matrices against speed."),
     ("wingrs.sweep", "Monte Carlo sweeps of designs x speeds on local cores or Dask."),
     ("wingrs.report", "The thesis reproduction and the report for any model."),
     ("wingrs.thesis", "The thesis as one case: its wing, printed numbers, errata and designs."),

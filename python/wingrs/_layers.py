@@ -54,8 +54,10 @@ LAYERS: tuple[Layer, ...] = (
     Layer("design", ("design/",),
           "`least_effort/` (effort index, minimisation, root locus, gains, the design), `notch.py`, `circuit.py`, "
           "`nyquist/`, `lqg.py`, `stability.py`"),
-    Layer("analysis and sweeps", ("analysis", "sweep/"),
-          "closed-loop flutter and modes; Monte Carlo sweeps (cells, chunks, exact sums, partial results, Dask)"),
+    Layer("analysis and sweeps", ("analysis/", "sweep/"),
+          "closed-loop flutter of a design, fixed or gain scheduled, and its poles; the closed-loop state matrix "
+          "against speed; modes and their visibility; disk margins; Monte Carlo sweeps (cells, chunks, exact sums, "
+          "partial results, Dask)"),
     Layer("the thesis", ("thesis/",),
           "the thesis as one case: `data` (matrices, printed numbers, causes), `printed`, `errata`, `cases` (its "
           "designs), `checks`"),

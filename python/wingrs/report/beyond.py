@@ -9,23 +9,23 @@ plant (V-g, effort, margins, sweep) is the generic :mod:`wingrs.report.study`.
 
 from __future__ import annotations
 
-import dataclasses
+import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ..analysis import Mode, closed_loop_flutter, modal_analysis
-from ..design import EffortIndex, LeastEffortDesign, conventional_gains, inner_gains, outer_gain
+from ..analysis import Mode, closed_loop_flutter, modal_analysis, state_matrices
+from ..analysis import scheduled_flutter as analysis_scheduled_flutter
+from ..design import Design, EffortIndex, LeastEffortDesign
 from ..design.lqg import LqgDesign, dc_suppression, lqg_design
-from ..errors import DesignError
+from ..errors import DesignError, DesignWarning
 from ..model import StabilityBoundary, WingModel
 from ..thesis.cases import ThesisCases, chapter5_design, nyquist_array_design
-from ._loops import state_matrices
 from .runs import DisturbanceModel, monte_carlo
 
-__all__ = ["BeyondData", "compute_beyond", "scheduled_flutter", "V_MAX", "design_variant"]
+__all__ = ["BeyondData", "compute_beyond", "scheduled_flutter", "V_MAX"]
 
 #: Upper end of every flutter search beyond the thesis (m/s).
 V_MAX = 150.0
@@ -58,38 +58,6 @@ class BeyondData:
     tradeoff: list[dict[str, float]]
 
 
-def design_variant(d: LeastEffortDesign, n: float, f: float) -> LeastEffortDesign:
-    """The least-effort design ``d`` at another gain ratio and outer gain (same plant, zero and b0).
-
-    Parameters
-    ----------
-    d : LeastEffortDesign
-        The design (its plant, x, b0, Ss and notch are kept).
-    n, f : float
-        Gain ratio and outer feedback gain.
-
-    Returns
-    -------
-    LeastEffortDesign
-    """
-    k = np.array([1.0, n])
-    h = inner_gains(d.plant, k, d.x, d.b0)
-    P = outer_gain(d.G0, k, h, d.Ss, f)
-    K, H = conventional_gains(P, k, h, f)
-    return dataclasses.replace(d, n=float(n), k=k, h=h, P=P, F=f * np.eye(k.size), K=K, H=H)
-
-
-def _scheduled(build: Callable[[float], Any]) -> Callable[[float], Any]:
-    cache: dict[float, Any] = {}
-
-    def design_at(v: float) -> Any:
-        if v not in cache:
-            cache[v] = build(v)
-        return cache[v]
-
-    return design_at
-
-
 def _flutter(c: ThesisCases, lq: LqgDesign) -> dict[tuple[str, str, str], StabilityBoundary]:
     assert c.na is not None
     fixed: dict[str, Any] = {"least effort": c.ch5, "Nyquist array": c.na, "LQG": lq}
@@ -102,7 +70,7 @@ def _flutter(c: ThesisCases, lq: LqgDesign) -> dict[tuple[str, str, str], Stabil
 
 
 def scheduled_flutter(model: WingModel, ch5: LeastEffortDesign, lq: LqgDesign) -> dict[str, StabilityBoundary]:
-    """Closed-loop flutter speed of each design redesigned at every speed (gain scheduled), on the full plant.
+    """Closed-loop flutter speed of each thesis design redesigned at every speed (gain scheduled), on the full plant.
 
     Parameters
     ----------
@@ -116,27 +84,24 @@ def scheduled_flutter(model: WingModel, ch5: LeastEffortDesign, lq: LqgDesign) -
     Returns
     -------
     dict
-        Design -> StabilityBoundary.
+        Design -> StabilityBoundary (:func:`wingrs.analysis.scheduled_flutter` of each).
     """
-    def le_at(v: float) -> Any:
+    def le_at(v: float) -> Design:
         return chapter5_design(model=model, v=v)
 
-    def na_at(v: float) -> Any:
+    def na_at(v: float) -> Design:
         return nyquist_array_design(model=model, v=v)
 
-    sched = {"least effort": _scheduled(le_at), "Nyquist array": _scheduled(na_at),
-             "LQG": _scheduled(lambda v: lqg_design(model.state_space(v, reduced=True), lq.q, rho=lq.rho,
-                                                     Ss=ch5.Ss, model=model, v=v, reduced=True))}
-    # each speed is a new design: a coarse scan, refined by root finding
-    return {name: closed_loop_flutter(_fixed_at(at), V_MAX, scan=10, rtol=1e-5) for name, at in sched.items()}
+    def lqg_at(v: float) -> Design:
+        return lqg_design(model.state_space(v, reduced=True), lq.q, rho=lq.rho, Ss=ch5.Ss, model=model, v=v,
+                          reduced=True)
+
+    sched = {"least effort": le_at, "Nyquist array": na_at, "LQG": lqg_at}
+    return {name: analysis_scheduled_flutter(at, V_MAX, scan=10, rtol=1e-5) for name, at in sched.items()}
 
 
 def _fixed(d: Any, reduced: bool) -> Callable[[float], Any]:
     return lambda v: d.closed_loop(v, reduced=reduced)
-
-
-def _fixed_at(at: Callable[[float], Any]) -> Callable[[float], Any]:
-    return lambda v: at(v).closed_loop(v, reduced=False)
 
 
 def _placement(dm: DisturbanceModel, designs: dict[str, Any], runs: int, seed: int) -> list[dict[str, Any]]:
@@ -157,7 +122,9 @@ def _tradeoff(c: ThesisCases, dm: DisturbanceModel, runs: int, seed: int) -> lis
     rows = []
     for f, n in grid:
         try:
-            d = design_variant(c.ch5, n, f)
+            with warnings.catch_warnings():  # the grid crosses unstable variants on purpose: each row says so
+                warnings.simplefilter("ignore", DesignWarning)
+                d = c.ch5.variant(n, f)
         except DesignError:
             continue
         cl = d.closed_loop(0.0, reduced=True)

@@ -173,7 +173,8 @@ def _json(r: Reproduction) -> dict[str, Any]:
                    for lab in E.results},
         "designs": {k: {"suppression": d.suppression.tolist(), "flutter": d.flutter.speed,
                         "peak_force_step": float(d.effort.peak.max()),
-                        "disk_margin": {w: m.alpha for w, m in d.margins.items()}} for k, d in r.study.designs.items()},
+                        "disk_margin": {w: m.disk_margin for w, m in d.margins.items()}}
+                    for k, d in r.study.designs.items()},
         "figures": sorted(r.figures),
     }
 

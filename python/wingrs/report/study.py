@@ -17,14 +17,13 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import closed_loop_flutter, closed_loop_poles
+from ..analysis import DiskMargin, closed_loop_flutter, closed_loop_poles, disk_margins, state_matrices
 from ..closedloop import ClosedLoop
 from ..design import Design
 from ..errors import DesignError
 from ..model import PoleSweep, StabilityBoundary, WingModel
 from ..simulate import SummaryResult, TimeResponse
-from ._loops import state_matrices
-from .effort import Margin, RandomEffort, StepEffort, loop_margins, margin_grid, random_effort, step_effort
+from .effort import RandomEffort, StepEffort, random_effort, step_effort
 from .runs import DisturbanceModel, monte_carlo, steps
 
 __all__ = ["Units", "StudySettings", "DesignStudy", "SweepCell", "ModelStudy", "study_model", "vg_points"]
@@ -115,7 +114,7 @@ class DesignStudy:
     flutter : StabilityBoundary
         Closed-loop flutter speed.
     margins : dict
-        ``"input"``/``"output"`` -> Margin at the design speed.
+        ``"input"``/``"output"`` -> DiskMargin at the design speed.
     margin_speeds : ndarray
     margins_vs_speed : dict
         ``"input"``/``"output"`` -> alpha at each of ``margin_speeds``.
@@ -130,7 +129,7 @@ class DesignStudy:
     effort: StepEffort
     vg: PoleSweep
     flutter: StabilityBoundary
-    margins: dict[str, Margin]
+    margins: dict[str, DiskMargin]
     margin_speeds: np.ndarray
     margins_vs_speed: dict[str, np.ndarray]
 
@@ -224,10 +223,10 @@ def _design_study(label: str, design: Design, s: StudySettings, lags: bool = Fal
     vs_m: dict[str, list[float]] = {"input": [], "output": []}
     for v in mspeeds:
         cl = build(v)
-        mm = loop_margins(cl, force(v), margin_grid(cl.poles()))
+        mm = disk_margins(cl, force(v))
         for k in vs_m:
-            vs_m[k].append(mm[k].alpha)
-    margins = loop_margins(loop, force(s.v_design), margin_grid(loop.poles()))
+            vs_m[k].append(mm[k].disk_margin)
+    margins = disk_margins(loop, force(s.v_design))
     return DesignStudy(label, design, design.gain_table(), loop, _suppression(loop), resp,
                        step_effort(resp, forces, loop.delta_labels), vg, flutter, margins, mspeeds,
                        {k: np.array(v) for k, v in vs_m.items()})

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..analysis import DiskMargin
 from ..model import StabilityBoundary
 from .document import Block, Cell, Figure, Matrix, Paragraph, Section, Table, fmt
-from .effort import Margin
 from .figures import FigureSpec
 from .study import DesignStudy, ModelStudy
 
@@ -36,8 +36,8 @@ def boundary_text(b: StabilityBoundary, unit: str) -> str:
     return f"none below {b.v_max:g} {unit}"
 
 
-def _alpha(m: Margin) -> str:
-    return fmt(m.alpha, 3) if m.alpha > 0 else "n/a (unstable loop)"
+def _alpha(m: DiskMargin) -> str:
+    return fmt(m.disk_margin, 3) if m.disk_margin > 0 else "n/a (unstable loop)"
 
 
 def _fig(specs: dict[str, FigureSpec], key: str) -> Figure:
@@ -105,12 +105,12 @@ def margin_rows(s: ModelStudy) -> list[list[Cell]]:
     for d in s.designs.values():
         for where in ("input", "output"):
             m = d.margins[where]
-            lo, hi = m.gain_margin_db
-            if m.alpha <= 0:
+            lo, hi = m.gain_margins
+            if m.disk_margin <= 0:
                 rows.append([d.label, f"plant {where}", "n/a (unstable loop)", "n/a", "n/a", "n/a", "n/a"])
                 continue
-            rows.append([d.label, f"plant {where}", fmt(m.alpha, 3), f"{fmt(lo, 3)} / +{fmt(hi, 3)}",
-                         f"+- {fmt(m.phase_margin_deg, 3)}", fmt(m.frequency, 4),
+            rows.append([d.label, f"plant {where}", fmt(m.disk_margin, 3), f"{fmt(lo, 3)} / +{fmt(hi, 3)}",
+                         f"+- {fmt(m.phase_margin, 3)}", fmt(m.frequency, 4),
                          fmt(float(np.min(d.margins_vs_speed[where])), 3)])
     return rows
 
@@ -128,9 +128,9 @@ def _effort(s: ModelStudy, specs: dict[str, FigureSpec], prefix: str) -> Section
                   f"(over {s.settings.t_step:g} s) and under the random disturbance ({s.settings.runs} runs) at the "
                   f"design speed. {lim}"),
         Table(head, effort_rows(s)), _fig(specs, f"{prefix}.4"),
-        Paragraph("Disk margins from the sensitivities (wingrs.report.effort): alpha = 1 / max sigma(S(jw)); every "
-                  "loop tolerates simultaneous gain changes in [1/(1 + alpha), 1/(1 - alpha)] or phase changes of "
-                  "+-2 arcsin(alpha/2). Input: S_i = (I + K G)^-1, output: S_o = (I + G K)^-1."),
+        Paragraph("Disk margins from the sensitivities (wingrs.analysis.disk_margins): alpha = 1 / max sigma(S(jw)); "
+                  "every loop tolerates simultaneous gain changes in [1/(1 + alpha), 1/(1 - alpha)] or phase changes "
+                  "of +-2 arcsin(alpha/2). Input: S_i = (I + K G)^-1, output: S_o = (I + G K)^-1."),
         Table(mhead, margin_rows(s)), _fig(specs, f"{prefix}.5")], anchor=f"{prefix}-effort")
 
 

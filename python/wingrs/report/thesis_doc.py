@@ -75,13 +75,13 @@ def _design_table(r: Reproduction) -> Table:
         inner = f"{fmt(E.mean(lab, 'inner')[0], 4)}" if lab in E.inner else "n/a (no inner loop)"
         rows.append([lab, " / ".join(fmt(x, 4) for x in d.suppression), f"{fmt(mu, 4)} +- {fmt(hw, 2)}", inner,
                      fmt(float(d.effort.peak.max()), 4), boundary_text(d.flutter, u.speed),
-                     f"{fmt(d.margins['input'].alpha, 3)} / {fmt(d.margins['output'].alpha, 3)}"])
+                     f"{fmt(d.margins['input'].disk_margin, 3)} / {fmt(d.margins['output'].disk_margin, 3)}"])
     d = s.designs["LQG"]
     cell = s.cell("LQG", s.settings.v_design)
     rows.append(["LQG baseline (beyond the thesis)", " / ".join(fmt(x, 4) for x in d.suppression),
                  f"{fmt(cell.energy[0], 4)} +- {fmt(cell.energy[1], 2)} (full plant, {cell.runs} runs)",
                  "n/a (no inner loop)", fmt(float(d.effort.peak.max()), 4), boundary_text(d.flutter, u.speed),
-                 f"{fmt(d.margins['input'].alpha, 3)} / {fmt(d.margins['output'].alpha, 3)}"])
+                 f"{fmt(d.margins['input'].disk_margin, 3)} / {fmt(d.margins['output'].disk_margin, 3)}"])
     return Table(head, rows, css="summary")
 
 

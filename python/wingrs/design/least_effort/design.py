@@ -138,6 +138,29 @@ class LeastEffortDesign(Design, ValueEquality):
             return distribute_gains(self.K, self.H, alpha)
         raise InputError(f"`structure` must be 'dual' or 'conventional'; got {structure!r}")
 
+    def variant(self, n: Any = None, F: Any = None) -> LeastEffortDesign:
+        """The same design problem at another gain ratio and outer feedback gain: :func:`least_effort` on this
+        design's plant with its zero, ``b0``, ``Ss``, notch and model.
+
+        Parameters
+        ----------
+        n : float or sequence, optional
+            Gain ratio(s) (default: the least-effort optimum).
+        F : float or array_like, optional
+            Outer feedback gain(s) (default: this design's).
+
+        Returns
+        -------
+        LeastEffortDesign
+
+        Warns
+        -----
+        DesignWarning
+            As :func:`least_effort`.
+        """
+        return least_effort(self.plant, self.x, self.b0, n=n, Ss=self.Ss, F=self.F if F is None else F,
+                            model=self.model, v=self.v, notch=self.notch)
+
     def controller(self, structure: str = "dual") -> StaticController:
         """The control law of a structure: ``"inner"``, ``"dual"`` or ``"conventional"``.
 

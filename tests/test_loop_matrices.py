@@ -1,4 +1,4 @@
-"""The report's closed-loop state matrices against speed (wingrs.report._loops).
+"""Closed-loop state matrices against speed (wingrs.analysis.state_matrices).
 
 Expected values: the closed loop built directly at each speed (the design's own ``closed_loop``).
 """
@@ -8,7 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
-from wingrs.report._loops import state_matrices
+from wingrs.analysis import state_matrices
 from wingrs.thesis.cases import thesis_cases
 
 

@@ -1,6 +1,8 @@
-"""Closed-loop state matrices against speed, built once and reused by the report's scans.
+"""Closed-loop state matrices against speed, from three builds where the loop is quadratic in the speed.
 
-Holds: :func:`state_matrices`, ``v -> A_cl(v)`` for a design fixed at its design speed. With the
+Holds: :func:`state_matrices`, ``v -> A_cl(v)`` for a design fixed at its design speed (hand it to
+:func:`~wingrs.analysis.closed_loop_flutter` or :func:`~wingrs.analysis.closed_loop_poles` in place of the
+design: a scan of hundreds of speeds then builds the loop five times). With the
 plant ``M(s, v) = A0 s^2 + (A1 + vB) s + (A2 + v^2 C)`` in the states (q, q') (and lag states whose
 poles scale with v), and a controller that does not depend on the plant speed, the closed-loop state
 matrix is a quadratic polynomial in v. Three builds then give every speed of a flutter scan or a V-g
@@ -32,7 +34,8 @@ def state_matrices(build: Callable[[float], Any], v_max: float) -> Callable[[flo
     Parameters
     ----------
     build : callable
-        ``v -> ClosedLoop`` (or a state space, or a state matrix) of a design fixed at its design speed.
+        ``v -> ClosedLoop`` (or a state space, or a state matrix) of a design fixed at its design speed
+        (e.g. ``lambda v: design.closed_loop(v)``).
     v_max : float
         Largest speed of the scans (> 0); the nodes are 0, ``v_max / 2`` and ``v_max``.
 

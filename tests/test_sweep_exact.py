@@ -111,3 +111,16 @@ def test_one_run_gives_its_energy_as_mean_and_a_nan_interval_with_a_warning():
                                   noise=wingrs.WhiteNoise({d: 1.0 for d in cl.delta_labels}, hold=0.01))
     assert df["energy_mean"].iloc[0] == res.energy[0]
     assert math.isnan(df["energy_ci_low"].iloc[0]) and math.isnan(df["energy_ci_high"].iloc[0])
+
+
+def test_force_columns_are_the_engine_statistics_of_the_forces():
+    """rms_f / peak_f: the means over the runs of the engine's RMS and peak of f[i] (simulate_summary directly)."""
+    from wingrs import WhiteNoise, simulate_summary
+
+    df = wingrs.sweep({"na": NA}, [10.0], runs=30, t_end=0.4, seed=5)
+    cl = NA.closed_loop(10.0)
+    res = simulate_summary(cl.system, t_end=0.4, dt=1e-3, runs=30, seed=5, energy=cl.u_labels,
+                           noise=WhiteNoise({d: 1.0 for d in cl.delta_labels}, hold=0.01), stats=["f[0]", "f[1]"])
+    for i in range(2):
+        assert df[f"rms_f{i}"][0] == pytest.approx(res.stat(f"f[{i}]").mean(), rel=1e-12)
+        assert df[f"peak_f{i}"][0] == pytest.approx(res.stat(f"f[{i}]", "peak").mean(), rel=1e-12)

@@ -1,4 +1,5 @@
-"""Step-response metrics: disturbance suppression, and python-control's ``step_info`` of one channel.
+"""Step-response metrics: disturbance suppression, python-control's ``step_info`` of one channel, and
+the control effort of unit disturbance steps (:func:`step_effort`).
 
 :func:`step_info` computes what ``control.step_info(y, T=t, yfinal=...)`` computes for one
 output trace (the same definitions, sample by sample, and the same dictionary keys); it
@@ -10,11 +11,15 @@ python-control does not have.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import numpy as np
 
 from .errors import InputError
+from .simulate import TimeResponse
 
-__all__ = ["suppression", "step_info"]
+__all__ = ["suppression", "step_info", "StepEffort", "step_effort"]
 
 
 def suppression(disturbed: float, undisturbed: float = 1.0) -> float:
@@ -97,3 +102,39 @@ def step_info(y: np.ndarray, t: np.ndarray, yfinal: float | None = None,
     out["Peak"], out["PeakTime"] = abs(yv[k]), tv[k]
     out["SteadyStateValue"] = inf
     return {k: float(x) for k, x in out.items()}
+
+
+@dataclass(frozen=True)
+class StepEffort:
+    """Actuator force after a unit step on each disturbance channel.
+
+    Attributes
+    ----------
+    forces, disturbances : list of str
+    peak, rms : ndarray, shape (forces, disturbances)
+        Largest ``|f_i|`` and RMS of ``f_i`` over the record, for a unit step on ``delta_j``.
+    """
+
+    forces: list[str]
+    disturbances: list[str]
+    peak: np.ndarray
+    rms: np.ndarray
+
+
+def step_effort(resp: TimeResponse, forces: Sequence[str], disturbances: Sequence[str]) -> StepEffort:
+    """Peak and RMS force of unit disturbance steps.
+
+    Parameters
+    ----------
+    resp : TimeResponse
+        Responses that include the force outputs and the disturbance inputs.
+    forces, disturbances : sequence of str
+        Output and input names.
+
+    Returns
+    -------
+    StepEffort
+    """
+    peak = np.array([[np.max(np.abs(resp.channel(f, d))) for d in disturbances] for f in forces])
+    rms = np.array([[np.sqrt(np.mean(resp.channel(f, d) ** 2)) for d in disturbances] for f in forces])
+    return StepEffort(list(forces), list(disturbances), peak, rms)

@@ -11,7 +11,9 @@ margins at the design speed and across the speeds, and a Monte Carlo sweep over 
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import contextlib
+import logging
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -21,10 +23,11 @@ from ..analysis import DiskMargin, closed_loop_flutter, closed_loop_poles, disk_
 from ..closedloop import ClosedLoop
 from ..design import Design
 from ..errors import DesignError
+from ..metrics import StepEffort, step_effort
 from ..model import PoleSweep, StabilityBoundary, WingModel
-from ..simulate import SummaryResult, TimeResponse
-from .effort import RandomEffort, StepEffort, random_effort, step_effort
-from .runs import DisturbanceModel, monte_carlo, steps
+from ..simulate import TimeResponse
+from ..sweep import sweep_rows
+from .runs import DisturbanceModel, steps
 
 __all__ = ["Units", "StudySettings", "DesignStudy", "SweepCell", "ModelStudy", "study_model", "vg_points"]
 
@@ -136,18 +139,35 @@ class DesignStudy:
 
 @dataclass(frozen=True)
 class SweepCell:
-    """Monte Carlo result of one design at one speed."""
+    """Monte Carlo result of one design at one speed (a row of :func:`wingrs.sweep.sweep_rows`).
+
+    Attributes
+    ----------
+    design : str
+    v : float
+    stable : bool
+        The loop is stable (an unstable one is not simulated: its other fields are NaN, 0 or None).
+    runs, diverged : int
+    energy : (float, float)
+        Mean ``E_u`` and the half-width of its 95 % interval.
+    suppression : ndarray
+        Steady-state suppression of each channel, %.
+    rms_y : ndarray
+        Mean RMS of each deflection.
+    peak_f, rms_f : ndarray or None
+        Mean peak ``|f_i|`` and mean RMS of each actuator force.
+    """
 
     design: str
     v: float
     stable: bool
     runs: int
     diverged: int
-    energy: tuple[float, float]  # mean E_u and 95 % half-width
+    energy: tuple[float, float]
     suppression: np.ndarray
     rms_y: np.ndarray
-    effort: RandomEffort | None
-    result: SummaryResult | None
+    peak_f: np.ndarray | None
+    rms_f: np.ndarray | None
 
 
 @dataclass
@@ -232,19 +252,48 @@ def _design_study(label: str, design: Design, s: StudySettings, lags: bool = Fal
                        {k: np.array(v) for k, v in vs_m.items()})
 
 
-def _sweep_cell(label: str, design: Any, v: float, s: StudySettings) -> SweepCell:
-    cl = design.closed_loop(float(v), reduced=s.reduced)
-    m = len(cl.delta_labels)
-    sup = _suppression(cl)
-    if not cl.is_stable():
-        nan = np.full(m, np.nan)
-        return SweepCell(label, float(v), False, 0, 0, (np.nan, np.nan), sup, nan, None, None)
-    forces = [f"f[{i}]" for i in range(m)]
-    res = monte_carlo(cl, s.disturbance, s.runs, s.seed, energy=cl.u_labels, stats=cl.y_labels + forces,
-                      trace=False)
-    rms_y = np.array([res.stat(y, "rms")[~res.diverged].mean() for y in cl.y_labels])
-    return SweepCell(label, float(v), True, res.runs, int(res.diverged.sum()), res.mean_energy(), sup, rms_y,
-                     random_effort(res, forces), res)
+def _sweep(label: str, design: Design, s: StudySettings) -> list[SweepCell]:
+    """The design's Monte Carlo cells at the study's speeds: :func:`wingrs.sweep.sweep_rows` where the loop is
+    stable (an unstable loop is not simulated: its runs would only diverge)."""
+    loops = {float(v): design.closed_loop(float(v), reduced=s.reduced) for v in s.speeds}
+    stable = [v for v, cl in loops.items() if cl.is_stable()]
+    rows: dict[float, dict[str, Any]] = {}
+    if stable:
+        dm = s.disturbance
+        noise = dm.noise(loops[stable[0]].delta_labels)
+        with _sweep_lines_in_verbose_only():
+            got, _ = sweep_rows({label: design}, stable, runs=s.runs, t_end=dm.t_end, dt=dm.dt, disturbance=noise,
+                                seed=s.seed, reduced=s.reduced, progress=False)
+        rows = {float(r["v"]): r for r in got}
+    cells = []
+    for v, cl in loops.items():
+        m = len(cl.delta_labels)
+        r = rows.get(v)
+        if r is None:
+            nan = np.full(m, np.nan)
+            cells.append(SweepCell(label, v, False, 0, 0, (np.nan, np.nan), _suppression(cl), nan, None, None))
+            continue
+        per = [[float(r[f"{c}{i}"]) for i in range(m)] for c in ("rms_y", "peak_f", "rms_f")]
+        cells.append(SweepCell(label, v, True, int(r["runs"]), int(r["diverged"]),
+                               (float(r["energy_mean"]), float(r["energy_ci_high"] - r["energy_mean"])),
+                               _suppression(cl), *(np.array(x) for x in per)))
+    return cells
+
+
+@contextlib.contextmanager
+def _sweep_lines_in_verbose_only() -> Iterator[None]:
+    """The sweep is one stage of the report: its own stage lines (INFO) show only when the report's do at DEBUG."""
+    report = logging.getLogger("wingrs.report")
+
+    def keep(record: logging.LogRecord) -> bool:
+        return record.levelno > logging.INFO or report.isEnabledFor(logging.DEBUG)
+
+    log = logging.getLogger("wingrs.sweep")
+    log.addFilter(keep)
+    try:
+        yield
+    finally:
+        log.removeFilter(keep)
 
 
 def study_model(model: WingModel, designs: Mapping[str, Any], settings: StudySettings) -> ModelStudy:
@@ -274,7 +323,7 @@ def study_model(model: WingModel, designs: Mapping[str, Any], settings: StudySet
             studies[label] = _design_study(label, d, s, bool(model.lags))
         except DesignError as exc:
             skipped[label] = str(exc)
-    cells = [_sweep_cell(label, designs[label], v, s) for label in studies for v in s.speeds]
+    cells = [c for label in studies for c in _sweep(label, designs[label], s)]
     return ModelStudy(model, s, sweep, flutter, divergence, studies, cells, skipped)
 
 

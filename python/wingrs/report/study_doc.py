@@ -92,10 +92,11 @@ def effort_rows(s: ModelStudy) -> list[list[Cell]]:
     rows: list[list[Cell]] = []
     for d in s.designs.values():
         cell = next((c for c in s.sweep if c.design == d.label and c.v == s.settings.v_design), None)
-        rnd = cell.effort if cell is not None else None
+        peak = cell.peak_f if cell is not None else None
+        rms = cell.rms_f if cell is not None else None
         rows.append([d.label, fmt(float(d.effort.peak.max()), 4), fmt(float(d.effort.rms.max()), 4),
-                     fmt(float(rnd.peak_mean.max()), 4) if rnd else "n/a",
-                     fmt(float(rnd.rms_mean.max()), 4) if rnd else "n/a"])
+                     fmt(float(peak.max()), 4) if peak is not None else "n/a",
+                     fmt(float(rms.max()), 4) if rms is not None else "n/a"])
     return rows
 
 
@@ -146,7 +147,7 @@ def _sweep(s: ModelStudy, specs: dict[str, FigureSpec], prefix: str) -> Section:
         e, h = c.energy
         rows.append([c.design, fmt(c.v, 4), "yes", f"{fmt(e, 5)} [{fmt(e - h, 5)}, {fmt(e + h, 5)}]",
                      " / ".join(fmt(x, 4) for x in c.suppression), " / ".join(fmt(x, 3) for x in c.rms_y),
-                     fmt(float(c.effort.peak_mean.max()), 4) if c.effort else "n/a", f"{c.diverged} of {c.runs}"])
+                     fmt(float(c.peak_f.max()), 4) if c.peak_f is not None else "n/a", f"{c.diverged} of {c.runs}"])
     return Section("Monte Carlo sweep over speeds", [
         Paragraph(f"Random disturbance: {s.settings.disturbance.describe()}. {s.settings.runs} runs per cell, the "
                   "same noise for every design and speed (seed " f"{s.settings.seed})."),

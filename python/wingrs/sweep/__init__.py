@@ -3,8 +3,8 @@
 Each (design, speed) cell runs ``runs`` random-disturbance simulations of the closed loop
 (design fixed at its design speed, plant at the cell's speed: the full model unless
 ``reduced=True``) and is summarised in one row of a tidy :class:`pandas.DataFrame`. The energy
-is that of every actuator channel of the design, and there are RMS, peak and suppression columns
-for every channel.
+is that of every actuator channel of the design; for every channel there are RMS and peak columns
+of the deflection and of the actuator force, and a suppression column.
 
 The runs of a cell are split into chunks (``chunk_runs``); run ``i`` always draws from noise
 stream ``i`` of the seed and each chunk is reduced to exact sums, so the table is bit-for-bit the
@@ -12,18 +12,19 @@ same whatever the chunking, the backend (``"local"`` or ``"dask"``), the number 
 worker lost and its tasks rerun. With ``results=`` every finished cell's row is appended to a
 file, and a sweep interrupted (Ctrl-C, an exception, a lost machine) resumes from it.
 
-Holds: :func:`sweep`, and re-exports :func:`sweep_columns`, :class:`SweepSpec`, the column lists.
+Holds: :func:`sweep` (and :func:`sweep_rows`, the same without pandas), and re-exports
+:func:`sweep_columns`, :class:`SweepSpec`, the column lists.
 """
 
 from __future__ import annotations
 
 import logging
 import math
-import warnings
 from collections.abc import Mapping
 from typing import Any
 
 from .._validation import as_int, as_positive, as_speeds, check_kwargs
+from .._warnings import warn_user
 from ..errors import InputError, SimulationWarning
 from ..simulate import WhiteNoise
 from ._cells import (
@@ -41,7 +42,7 @@ from ._progress import Progress, log
 from ._results import ResultsFile, check_path, spec_hash
 from ._run import dask_client, run_dask, run_local
 
-__all__ = ["SweepSpec", "sweep", "sweep_columns", "BASE_COLUMNS", "CHANNEL_COLUMNS", "DEFAULT_CHUNK"]
+__all__ = ["SweepSpec", "sweep", "sweep_rows", "sweep_columns", "BASE_COLUMNS", "CHANNEL_COLUMNS", "DEFAULT_CHUNK"]
 
 #: Largest default chunk (runs per engine call or Dask task): about 10 MB of per-run summaries.
 DEFAULT_CHUNK = 1 << 16
@@ -51,7 +52,7 @@ def sweep(designs: Mapping[str, Any], velocities: Any, runs: int = 1000, t_end: 
           disturbance: WhiteNoise | None = None, seed: int = 0, *, backend: str = "local", client: Any = None,
           chunk_runs: int | None = None, retries: int = 2, threads: int | None = None, results: Any = None,
           reduced: bool = False, placement: str = "output", progress: bool | None = None, **kwargs: Any) -> Any:
-    """Energy, deflection and suppression statistics for every design at every speed.
+    """Energy, deflection, force and suppression statistics for every design at every speed.
 
     Parameters
     ----------
@@ -113,13 +114,41 @@ def sweep(designs: Mapping[str, Any], velocities: Any, runs: int = 1000, t_end: 
     """
     import pandas as pd
 
+    rows, columns = sweep_rows(designs, velocities, runs, t_end, dt, disturbance, seed, backend=backend,
+                               client=client, chunk_runs=chunk_runs, retries=retries, threads=threads,
+                               results=results, reduced=reduced, placement=placement, progress=progress, **kwargs)
+    return pd.DataFrame(rows, columns=columns)
+
+
+def sweep_rows(designs: Mapping[str, Any], velocities: Any, runs: int = 1000, t_end: float = 10.0, dt: float = 1e-3,
+               disturbance: WhiteNoise | None = None, seed: int = 0, *, backend: str = "local", client: Any = None,
+               chunk_runs: int | None = None, retries: int = 2, threads: int | None = None, results: Any = None,
+               reduced: bool = False, placement: str = "output", progress: bool | None = None,
+               **kwargs: Any) -> tuple[list[dict[str, Any]], list[str]]:
+    """:func:`sweep` without pandas: its rows as dicts, and its columns.
+
+    Parameters
+    ----------
+    designs, velocities, runs, t_end, dt, disturbance, seed, backend, client, chunk_runs, retries, threads, \
+results, reduced, placement, progress
+        As :func:`sweep`.
+    **kwargs
+        Unknown keywords raise ``TypeError``.
+
+    Returns
+    -------
+    rows : list of dict
+        One per design x speed, in :func:`sweep`'s order, with the keys ``columns``.
+    columns : list of str
+        :func:`sweep_columns` for the largest number of channels among the designs.
+    """
     check_kwargs("sweep", kwargs)
     spec, per, path = _checked(designs, velocities, runs, t_end, dt, disturbance, seed, backend, client, chunk_runs,
                                retries, threads, results, reduced, placement, progress)
     if backend == "dask":
         client = dask_client(client)  # checked (or found) before any work
     cells = build_cells(designs, as_speeds(velocities), reduced, placement, disturbance)
-    columns = sweep_columns(max(len(c.task.stats) for c in cells))
+    columns = sweep_columns(max(len(c.loop.y_labels) for c in cells))
     store = None if path is None else ResultsFile(path, spec_hash(cells, spec, columns), cells, columns)
     rows: dict[int, dict[str, Any]] = {} if store is None else dict(store.open())
     try:
@@ -130,7 +159,7 @@ def sweep(designs: Mapping[str, Any], velocities: Any, runs: int = 1000, t_end: 
     _warn_diverged(cells, rows)
     _warn_unstable(cells, rows)
     _warn_no_interval(cells, rows)
-    return pd.DataFrame([rows[i] for i in range(len(cells))], columns=columns)
+    return [rows[i] for i in range(len(cells))], columns
 
 
 def _checked(designs: Any, velocities: Any, runs: Any, t_end: Any, dt: Any, disturbance: Any, seed: Any,
@@ -209,9 +238,9 @@ def _warn_diverged(cells: list[Cell], rows: dict[int, dict[str, Any]]) -> None:
         names = ", ".join(f"{cells[i].design!r} at v = {cells[i].v:g} ({rows[i]['diverged']} of {rows[i]['runs']})"
                           for i in bad[:5])
         more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
-        warnings.warn(f"runs diverged in {len(bad)} of {len(cells)} sweep cells: {names}{more}; their statistics "
+        warn_user(f"runs diverged in {len(bad)} of {len(cells)} sweep cells: {names}{more}; their statistics "
                       "exclude those runs (NaN where fewer than two are left; see the `diverged` column)",
-                      SimulationWarning, stacklevel=3)
+                      SimulationWarning)
 
 
 def _warn_no_interval(cells: list[Cell], rows: dict[int, dict[str, Any]]) -> None:
@@ -221,9 +250,9 @@ def _warn_no_interval(cells: list[Cell], rows: dict[int, dict[str, Any]]) -> Non
     if bad:
         names = ", ".join(f"{cells[i].design!r} at v = {cells[i].v:g}" for i in bad[:5])
         more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
-        warnings.warn(f"fewer than two runs that did not diverge in {len(bad)} of {len(cells)} sweep cells: "
+        warn_user(f"fewer than two runs that did not diverge in {len(bad)} of {len(cells)} sweep cells: "
                       f"{names}{more}; energy_ci_low and energy_ci_high are NaN there (and energy_mean where no "
-                      "run is left); use runs >= 2", SimulationWarning, stacklevel=3)
+                      "run is left); use runs >= 2", SimulationWarning)
 
 
 def _warn_unstable(cells: list[Cell], rows: dict[int, dict[str, Any]]) -> None:
@@ -233,5 +262,5 @@ def _warn_unstable(cells: list[Cell], rows: dict[int, dict[str, Any]]) -> None:
     if bad:
         names = ", ".join(f"{cells[i].design!r} at v = {cells[i].v:g} ({rows[i]['verdict']})" for i in bad[:5])
         more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
-        warnings.warn(f"the closed loop is not stable in {len(bad)} of {len(cells)} sweep cells: {names}{more} "
-                      "(see the `verdict` column)", SimulationWarning, stacklevel=3)
+        warn_user(f"the closed loop is not stable in {len(bad)} of {len(cells)} sweep cells: {names}{more} "
+                      "(see the `verdict` column)", SimulationWarning)

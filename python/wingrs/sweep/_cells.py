@@ -35,8 +35,9 @@ from ._exact import ExactMoments
 #: ``"stable"``, ``"marginal"`` or ``"unstable"``) is ``"stable"``.
 BASE_COLUMNS = ["design", "v", "plant", "disturbance", "runs", "diverged", "stable", "verdict", "energy_mean",
                 "energy_ci_low", "energy_ci_high"]
-#: Per-channel columns, ``{i}`` the channel: RMS and peak of ``y[i]``, steady-state suppression of ``delta[i]``.
-CHANNEL_COLUMNS = ["rms_y{i}", "peak_y{i}", "suppression_{i}"]
+#: Per-channel columns, ``{i}`` the channel: RMS and peak of ``y[i]``, steady-state suppression of ``delta[i]``,
+#: RMS and peak of the actuator force ``f[i]`` (RMS and peak are means over the runs that did not diverge).
+CHANNEL_COLUMNS = ["rms_y{i}", "peak_y{i}", "suppression_{i}", "rms_f{i}", "peak_f{i}"]
 #: Hold time of the default disturbance (seconds).
 DEFAULT_HOLD = 0.01
 #: 97.5 % quantile of the standard normal (the 95 % confidence interval of the mean energy).
@@ -54,7 +55,8 @@ def sweep_columns(m: int) -> list[str]:
     Returns
     -------
     list of str
-        :data:`BASE_COLUMNS`, then ``rms_y0 .. rms_y{m-1}``, ``peak_y0 ..``, ``suppression_0 ..``.
+        :data:`BASE_COLUMNS`, then ``rms_y0 .. rms_y{m-1}``, ``peak_y0 ..``, ``suppression_0 ..``,
+        ``rms_f0 ..``, ``peak_f0 ..``.
     """
     mm = as_int(m, "m", minimum=1, maximum=100_000)
     return BASE_COLUMNS + [c.format(i=i) for c in CHANNEL_COLUMNS for i in range(mm)]
@@ -162,9 +164,11 @@ def cell_row(cell: Cell, stats: ChunkStats, columns: list[str]) -> dict[str, Any
                 "runs": int(stats.runs), "diverged": int(stats.diverged), "stable": stable, "verdict": verdict,
                 "energy_mean": mean, "energy_ci_low": mean - hw, "energy_ci_high": mean + hw})
     if ok:
-        for i, (r, p) in enumerate(zip(stats.rms, stats.peak, strict=True)):
-            row[f"rms_y{i}"] = r.mean()
-            row[f"peak_y{i}"] = p.mean()
+        m = len(cell.loop.y_labels)  # the statistics are of y[0..m-1], then of f[0..m-1]
+        for j, (r, p) in enumerate(zip(stats.rms, stats.peak, strict=True)):
+            what, i = ("y", j) if j < m else ("f", j - m)
+            row[f"rms_{what}{i}"] = r.mean()
+            row[f"peak_{what}{i}"] = p.mean()
     for i, s in enumerate(cell.loop.suppression() if stable else []):
         row[f"suppression_{i}"] = float(s)
     return row
@@ -192,6 +196,7 @@ def build_cells(designs: Mapping[str, Any], vs: np.ndarray, reduced: bool, place
                 raise NumericOverflowError(f"`velocities`: design {name!r} at v = {v:g}: {exc}") from None
             if not isinstance(cl, ClosedLoop):
                 raise InputError(f"design {name!r} must give a ClosedLoop at v = {v:g}; got {type(cl).__name__}")
-            task = ChunkTask(cl.system, noise or _default_noise(cl), tuple(cl.u_labels), tuple(cl.y_labels))
+            forces = tuple(f"f[{i}]" for i in range(len(cl.y_labels)))
+            task = ChunkTask(cl.system, noise or _default_noise(cl), tuple(cl.u_labels), (*cl.y_labels, *forces))
             cells.append(Cell(str(name), float(v), plant, place, cl, task))
     return cells

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from wingrs.errors import DesignError, SimulationWarning
-from wingrs.report._forked import ForkedCall, can_fork
+from wingrs.report.thesis._forked import ForkedCall, can_fork
 
 BOTH = [True, False] if can_fork() else [False]
 
@@ -100,7 +100,7 @@ def test_close_stops_a_computation_still_running():
 def test_reproduce_leaves_no_process_behind_when_a_part_fails(tmp_path, monkeypatch):
     import multiprocessing as mp
 
-    import wingrs.report.build as build
+    import wingrs.report.thesis.build as build
 
     def fail(*args, **kwargs):
         raise KeyboardInterrupt  # what Ctrl-C raises in the middle of the run

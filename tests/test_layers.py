@@ -254,3 +254,20 @@ def test_no_rust_numerics_reach_into_the_bindings():
                    if not p.relative_to(RUST).as_posix().startswith("py/") and p.name != "lib.rs"
                    and "crate::py" in p.read_text())
     assert not stray, f"numerics modules that use the bindings: {stray}"
+
+
+def _part(module: str, unit: str) -> str | None:
+    """The part of ``unit`` a module belongs to (``wingrs.report.study.doc`` -> ``study``; None: the unit's face)."""
+    parts = module.split(".")
+    return parts[2] if len(parts) > 2 and parts[1] == unit else None
+
+
+@pytest.mark.parametrize("unit", sorted(_layers.SUBLAYERS))
+def test_the_parts_of_a_unit_import_only_their_own_sub_layer_or_below(unit):
+    level = {part: i for i, group in enumerate(_layers.SUBLAYERS[unit]) for part in group}
+    parts = {_part(m, unit) for m in MODULES if _unit(m) == unit} - {None}
+    assert parts == set(level), f"{unit}'s parts and its SUBLAYERS differ: {sorted(parts ^ set(level))}"
+    upward = [f"{mod}:{line} imports {target}" for mod, line, target in EDGES
+              if _unit(mod) == unit == _unit(target) and None not in (_part(mod, unit), _part(target, unit))
+              and level[_part(target, unit)] > level[_part(mod, unit)]]
+    assert not upward, "imports up the sub-layers:\n" + "\n".join(upward)

@@ -10,9 +10,9 @@ from conftest import random_wing
 
 from wingrs.cli import main
 from wingrs.report import model_report
-from wingrs.report.document import Paragraph, Table
-from wingrs.report.figures import draw, missing_labels
-from wingrs.report.generic import default_designs, default_settings
+from wingrs.report.document.blocks import Paragraph, Table
+from wingrs.report.document.figures import draw, missing_labels
+from wingrs.report.study.defaults import default_designs, default_settings
 
 
 def test_cli_report_on_the_thesis_wing(tmp_path, capsys):
@@ -46,7 +46,7 @@ def test_report_on_a_random_three_dof_wing(tmp_path):
 
 def test_a_loop_unstable_at_the_design_speed_is_never_reported_as_flutter_free():
     from wingrs.model import StabilityBoundary
-    from wingrs.report.study_doc import boundary_text
+    from wingrs.report.study.doc import boundary_text
 
     b = StabilityBoundary("closed-loop flutter", None, None, 150.0,
                           "the closed loop is already unstable at v = 0 (largest real part 0.3368)")

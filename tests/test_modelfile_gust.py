@@ -344,7 +344,7 @@ def test_cli_report_turbulence_equals_an_independent_lyapunov_solve(tmp_path, ca
 def test_cli_report_designs_under_turbulence_equal_the_api_path(tmp_path):
     """The file's gust table gives the report of ``model_report(turbulence=Turbulence(section_gust ...))``."""
     from wingrs.report import Turbulence, study_unsteady
-    from wingrs.report.generic import default_designs, default_settings
+    from wingrs.report.study.defaults import default_designs, default_settings
 
     w = typical_section(**HP, aero="quasi-steady", gust={"sigma_w": 0.03, "L_w": 80.0, "kussner": False,
                                                           "form": "MIL-F-8785C", "speeds": [0.6]})
@@ -417,7 +417,7 @@ def test_an_undamped_model_below_flutter_has_no_stationary_gust_response():
     on the machine this was written on); by the shared rule (wingrs.verdict) it is marginal at every one,
     so no RMS is computed from a near-singular Lyapunov solve."""
     from wingrs.report import Turbulence, study_unsteady
-    from wingrs.report.generic import default_settings
+    from wingrs.report.study.defaults import default_settings
 
     w = typical_section(**HP, gust={"sigma_w": 0.02, "L_w": 250.0})
     speeds = tuple(float(v) for v in np.linspace(0.01, 1.8, 120))

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wingrs.report.figures import FigureSpec, Rendering, render_all, render_png
+from wingrs.report.document.figures import FigureSpec, Rendering, render_all, render_png
 
 
 def _line(k):

@@ -10,8 +10,8 @@ import pytest
 from wingrs.cli import main
 from wingrs.errors import InputError
 from wingrs.report import reproduce
-from wingrs.report.document import Figure, Paragraph, Table
-from wingrs.report.figures import draw, missing_labels
+from wingrs.report.document.blocks import Figure, Paragraph, Table
+from wingrs.report.document.figures import draw, missing_labels
 from wingrs.thesis.data import CAUSES, PRINTED
 from wingrs.thesis.printed import ERRATUM, NOT_REPRODUCIBLE, REPRODUCED
 

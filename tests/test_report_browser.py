@@ -87,7 +87,7 @@ def lag_html(tmp_path_factory):
 
     from wingrs.models import HODGES_PIERCE_EXAMPLE, section_gust, theodorsen_section, typical_section
     from wingrs.report import Turbulence, model_report
-    from wingrs.report.generic import default_designs, default_settings
+    from wingrs.report.study.defaults import default_designs, default_settings
 
     model = typical_section(**HODGES_PIERCE_EXAMPLE, aero="theodorsen-jones")
     s = default_settings(model, runs=10, seed=0)

@@ -19,8 +19,8 @@ from wingrs.aero import dryden, with_gust
 from wingrs.errors import InputError
 from wingrs.models import HODGES_PIERCE_EXAMPLE, section_gust, theodorsen_section, typical_section
 from wingrs.report import Turbulence, model_report, study_unsteady
-from wingrs.report.figures import draw, missing_labels
-from wingrs.report.generic import default_designs, default_settings
+from wingrs.report.document.figures import draw, missing_labels
+from wingrs.report.study.defaults import default_designs, default_settings
 
 A, MU = HODGES_PIERCE_EXAMPLE["a"], HODGES_PIERCE_EXAMPLE["mu"]
 
@@ -99,7 +99,7 @@ def test_turbulence_must_be_a_turbulence(jones):
 
 
 def test_a_unit_with_parentheses_is_read_whole():
-    from wingrs.report.figures import unit_of
+    from wingrs.report.document.figures import unit_of
 
     assert unit_of("air speed v (U/(b omega_theta))") == "U/(b omega_theta)"
     assert unit_of("time (s)") == "s" and unit_of("no unit") == "" and unit_of("broken (s") == ""

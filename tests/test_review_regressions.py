@@ -138,7 +138,7 @@ def test_reference_checks_refuse_other_models_clearly():
 
 
 def test_claim_57_verdicts():
-    from wingrs.report.claims import CONTRADICTED, PARTLY, SUPPORTED, _claim_57
+    from wingrs.report.thesis.claims import CONTRADICTED, PARTLY, SUPPORTED, _claim_57
 
     base = {0.0: np.array([55.0, 55.0])}
     assert _claim_57({**base, 20.0: np.array([57.4, 57.2])})[0] == SUPPORTED

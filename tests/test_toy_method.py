@@ -49,7 +49,7 @@ def test_a_sweep_of_it_equals_the_library_sweep(toy, tmp_path):
 
 @pytest.mark.filterwarnings("ignore::wingrs.DesignWarning")  # the NLEVP wing is unstable at v = 0 under these loops
 def test_a_report_makes_its_default_design(toy, tmp_path, capsys):
-    from wingrs.report.generic import default_designs, report_choices
+    from wingrs.report.study.defaults import default_designs, report_choices
 
     designs, _ = default_designs(wingrs.thesis.wing())
     assert isinstance(designs["uniform gain"], toy_method.UniformGain) and report_choices()["uniform gain"]

@@ -6,7 +6,8 @@ in a circle; ``tests/test_layers.py`` checks every import of the package against
 ``python -m wingrs._layers`` prints it). A *unit* is a top-level module or subpackage of ``wingrs``;
 a subpackage is written with its ``/``.
 :data:`PLANNED` places the units the next capabilities add, so that each is built once, where it belongs.
-:data:`RUST_CRATES` says which files of the Rust core may use which crate.
+:data:`SUBLAYERS` orders the parts of a unit that has layers of its own (the reports over their document
+layer), and :data:`RUST_CRATES` says which files of the Rust core may use which crate.
 
 This module imports nothing: it is data.
 """
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Layer", "LAYERS", "PLANNED", "RUST_CRATES", "layer_of", "markdown_table"]
+__all__ = ["Layer", "LAYERS", "PLANNED", "SUBLAYERS", "RUST_CRATES", "layer_of", "markdown_table"]
 
 
 @dataclass(frozen=True)
@@ -62,9 +63,11 @@ LAYERS: tuple[Layer, ...] = (
           "the thesis as one case: `data` (matrices, printed numbers, causes), `printed`, `errata`, `cases` (its "
           "designs), `checks`"),
     Layer("reports", ("report/",),
-          "compute first (`data`, `study`, `runs`: every engine call), then write (`document`, `writers`, "
-          "`figures`, jinja2 `templates/`); `_forked` computes a part in a forked process and brings back its "
-          "warnings, `figures.Rendering` draws figures in forked workers"),
+          "one subpackage per thing written over a shared `document/` (blocks, writers, jinja2 templates, figures "
+          "drawn in forked workers, the output directory): `study/` (any wing model and its designs; `runs`: its "
+          "engine calls), `unsteady/` (lag states and turbulence), `model.py` (the report of any model), "
+          "`thesis/` (the reproduction; `_forked` computes a part in a forked process and brings back its "
+          "warnings); each computes first, then writes"),
     Layer("commands", ("bench", "bench_peers", "_numba_rk4", "cli/", "__main__"),
           "`wingrs bench` and its peers (numpy, numba, scipy, python-control); the command line, one module per "
           "subcommand"),
@@ -73,6 +76,12 @@ LAYERS: tuple[Layer, ...] = (
 #: Units not built yet -> (the layer they belong to, what they will own). Once one is built it moves into
 #: its layer's units (a test says so).
 PLANNED: dict[str, tuple[str, str]] = {}
+
+#: Layers inside a unit, lowest first: unit -> its parts (the next name of a module's path) per sub-layer.
+#: A part imports only parts of its own sub-layer or below (the unit's ``__init__`` may import any).
+SUBLAYERS: dict[str, tuple[tuple[str, ...], ...]] = {
+    "report": (("document",), ("study",), ("unsteady",), ("model", "thesis")),
+}
 
 #: Rust crates whose use is confined: crate -> the files of ``rust/src`` (a path, or a folder ending in
 #: ``/``) that may use it. ``pyo3`` and ``numpy`` only in the bindings: the numerics are plain Rust.

@@ -48,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
     from .._validation import as_int
     from ..report import Turbulence, check_output, model_report
-    from ..report.generic import default_designs, default_settings
+    from ..report.study.defaults import default_designs, default_settings
     from .reproduce import _int
 
     out, runs = check_output(args.out, args.format, _int(args.runs, "--runs"))

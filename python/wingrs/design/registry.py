@@ -7,7 +7,7 @@ entries of least effort, the Nyquist array, LQG and static gains are at the end 
 
 ``wingrs design --method NAME`` and ``wingrs sweep --designs NAME ...`` offer every registered method
 with the flags its options declare and build it with its builder; ``wingrs report`` makes the default
-design of every method that has one (:func:`wingrs.report.generic.default_designs`). A new method is a
+design of every method that has one (:func:`wingrs.report.study.defaults.default_designs`). A new method is a
 module defining its :class:`~wingrs.design.Design` and a builder, plus one :class:`DesignMethod`
 registered here (or with :func:`register_method`): nothing else names it.
 """

@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
-from ..aero import FlutterDiagram
-from .document import Block, Cell, Figure, Paragraph, Section, Table, fmt
-from .figures import FigureSpec
-from .study import ModelStudy
-from .unsteady import UnsteadyStudy
+from ...aero import FlutterDiagram
+from ..document.blocks import Block, Cell, Figure, Paragraph, Section, Table, fmt
+from ..document.figures import FigureSpec
+from ..study.compute import ModelStudy
+from .compute import UnsteadyStudy
 
 __all__ = ["unsteady_figures", "unsteady_section", "unsteady_summary", "unsteady_json"]
 

@@ -19,12 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from ..aero import FlutterDiagram, dryden, gust_loads, pk_flutter, state_space_diagram, von_karman, with_gust
-from ..errors import InputError
-from ..lti import StateSpace
-from ..model import WingModel
-from ..verdict import stability_verdict
-from .study import StudySettings
+from ...aero import FlutterDiagram, dryden, gust_loads, pk_flutter, state_space_diagram, von_karman, with_gust
+from ...errors import InputError
+from ...lti import StateSpace
+from ...model import WingModel
+from ...verdict import stability_verdict
+from ..study.compute import StudySettings
 
 __all__ = ["Turbulence", "GustRow", "UnsteadyStudy", "study_unsteady", "SPECTRA"]
 

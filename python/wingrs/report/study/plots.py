@@ -1,6 +1,6 @@
 """Figures of a model study (any wing): V-g and V-omega, poles, effort, margins and the Monte Carlo sweep.
 
-Holds: :func:`study_figures`, the specs drawn from a :class:`~wingrs.report.study.ModelStudy`;
+Holds: :func:`study_figures`, the specs drawn from a :class:`~wingrs.report.study.compute.ModelStudy`;
 labels carry the study's units.
 """
 
@@ -12,9 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from .figures import FigureSpec
-from .plots import gershgorin_panels, root_locus_panels, time_axes
-from .study import ModelStudy, vg_points
+from ..document.figures import FigureSpec
+from ..document.panels import gershgorin_panels, root_locus_panels, time_axes
+from .compute import ModelStudy, vg_points
 
 __all__ = ["study_figures"]
 

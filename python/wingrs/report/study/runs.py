@@ -10,9 +10,9 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from ..closedloop import ClosedLoop
-from ..lti import StateSpace
-from ..simulate import SummaryResult, TimeResponse, WhiteNoise, simulate_summary, step_response, time_grid
+from ...closedloop import ClosedLoop
+from ...lti import StateSpace
+from ...simulate import SummaryResult, TimeResponse, WhiteNoise, simulate_summary, step_response, time_grid
 
 __all__ = ["DisturbanceModel", "steps", "monte_carlo"]
 

@@ -16,14 +16,14 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import Mode, closed_loop_flutter, modal_analysis, state_matrices
-from ..analysis import scheduled_flutter as analysis_scheduled_flutter
-from ..design import Design, EffortIndex, LeastEffortDesign
-from ..design.lqg import LqgDesign, dc_suppression, lqg_design
-from ..errors import DesignError, DesignWarning
-from ..model import StabilityBoundary, WingModel
-from ..thesis.cases import ThesisCases, chapter5_design, nyquist_array_design
-from .runs import DisturbanceModel, monte_carlo
+from ...analysis import Mode, closed_loop_flutter, modal_analysis, state_matrices
+from ...analysis import scheduled_flutter as analysis_scheduled_flutter
+from ...design import Design, EffortIndex, LeastEffortDesign
+from ...design.lqg import LqgDesign, dc_suppression, lqg_design
+from ...errors import DesignError, DesignWarning
+from ...model import StabilityBoundary, WingModel
+from ...thesis.cases import ThesisCases, chapter5_design, nyquist_array_design
+from ..study.runs import DisturbanceModel, monte_carlo
 
 __all__ = ["BeyondData", "compute_beyond", "scheduled_flutter", "V_MAX"]
 

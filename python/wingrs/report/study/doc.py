@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..analysis import DiskMargin
-from ..model import StabilityBoundary
-from .document import Block, Cell, Figure, Matrix, Paragraph, Section, Table, fmt
-from .figures import FigureSpec
-from .study import DesignStudy, ModelStudy
+from ...analysis import DiskMargin
+from ...model import StabilityBoundary
+from ..document.blocks import Block, Cell, Figure, Matrix, Paragraph, Section, Table, fmt
+from ..document.figures import FigureSpec
+from .compute import DesignStudy, ModelStudy
 
 __all__ = ["study_sections", "study_summary", "boundary_text", "effort_rows", "margin_rows"]
 
@@ -193,7 +193,7 @@ def study_sections(s: ModelStudy, specs: dict[str, FigureSpec], prefix: str = "S
     ----------
     s : ModelStudy
     specs : dict
-        Its figures (:func:`wingrs.report.study_plots.study_figures` with the same ``prefix``).
+        Its figures (:func:`wingrs.report.study.plots.study_figures` with the same ``prefix``).
     prefix : str, optional
         Figure-key prefix.
 

@@ -3,7 +3,7 @@
 Holds: :class:`ReproductionData` (the thesis's designs, every figure's data, Table 1, the
 Monte Carlo energy study, the chapter-by-chapter loops) and :func:`compute_all`. The
 thesis choices come from :mod:`wingrs.thesis.cases`; every engine call goes through
-:mod:`wingrs.report.runs`.
+:mod:`wingrs.report.study.runs`.
 """
 
 from __future__ import annotations
@@ -14,13 +14,13 @@ from typing import Any
 
 import numpy as np
 
-from ..closedloop import ClosedLoop
-from ..design import NyquistArray, nyquist_array, round_filter, synthesize_filter
-from ..design.circuit import RoundedFilter
-from ..model import PoleSweep, StabilityBoundary
-from ..simulate import SummaryResult, TimeResponse
-from ..thesis.cases import FILTER_COMPONENTS, SPEEDS, ThesisCases, thesis_cases
-from .runs import DisturbanceModel, monte_carlo, steps
+from ...closedloop import ClosedLoop
+from ...design import NyquistArray, nyquist_array, round_filter, synthesize_filter
+from ...design.circuit import RoundedFilter
+from ...model import PoleSweep, StabilityBoundary
+from ...simulate import SummaryResult, TimeResponse
+from ...thesis.cases import FILTER_COMPONENTS, SPEEDS, ThesisCases, thesis_cases
+from ..study.runs import DisturbanceModel, monte_carlo, steps
 
 __all__ = ["DisturbanceModel", "EnergyStudy", "ReproductionData", "compute_all"]
 

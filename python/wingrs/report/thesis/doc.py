@@ -1,7 +1,7 @@
 """The thesis reproduction as a document: summary, chapters, printed numbers, errata by cause, claims.
 
 Holds: :func:`thesis_document`, which turns the computed :class:`Reproduction` (thesis data,
-verdicts, claims, beyond, model study) into a :class:`~wingrs.report.document.Document`,
+verdicts, claims, beyond, model study) into a :class:`~wingrs.report.document.blocks.Document`,
 and the builders of each part. Formatting only: every number comes from the data.
 """
 
@@ -12,17 +12,17 @@ from typing import Any
 
 import numpy as np
 
-from ..thesis.cases import SPEEDS
-from ..thesis.checks import Verdict
-from ..thesis.data import CAUSES, FRAZER_MATRICES
-from ..thesis.printed import ERRATUM, NOT_REPRODUCIBLE, REPRODUCED, Interval, format_like
+from ...thesis.cases import SPEEDS
+from ...thesis.checks import Verdict
+from ...thesis.data import CAUSES, FRAZER_MATRICES
+from ...thesis.printed import ERRATUM, NOT_REPRODUCIBLE, REPRODUCED, Interval, format_like
+from ..document.blocks import Badge, Cell, Document, Figure, Link, Matrix, Paragraph, Section, Table, fmt, slug
+from ..document.figures import FigureSpec
+from ..study.compute import ModelStudy
+from ..study.doc import boundary_text, study_sections
 from .beyond import V_MAX, BeyondData
 from .claims import Claim
 from .data import ReproductionData
-from .document import Badge, Cell, Document, Figure, Link, Matrix, Paragraph, Section, Table, fmt, slug
-from .figures import FigureSpec
-from .study import ModelStudy
-from .study_doc import boundary_text, study_sections
 
 __all__ = ["Reproduction", "thesis_document"]
 

@@ -1,4 +1,4 @@
-"""Writers: a :class:`~wingrs.report.document.Document` as self-contained HTML (jinja2) or Markdown.
+"""Writers: a :class:`~wingrs.report.document.blocks.Document` as self-contained HTML (jinja2) or Markdown.
 
 Holds: :func:`to_html` (one file, the stylesheet and every PNG inlined) and
 :func:`to_markdown` (the PNGs beside it, under ``figures/``). The writers read only the
@@ -11,7 +11,7 @@ import base64
 import re
 from importlib import resources
 
-from .document import Badge, Document, Figure, Link, Matrix, Paragraph, Section, Table, slug
+from .blocks import Badge, Document, Figure, Link, Matrix, Paragraph, Section, Table, slug
 
 __all__ = ["to_html", "to_markdown", "figure_path"]
 
@@ -26,7 +26,7 @@ def figure_path(fig: Figure) -> str:
 def _environment() -> object:
     import jinja2
 
-    env = jinja2.Environment(loader=jinja2.PackageLoader("wingrs.report", "templates"), autoescape=True,
+    env = jinja2.Environment(loader=jinja2.PackageLoader("wingrs.report.document", "templates"), autoescape=True,
                              trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True)
     env.filters["slug"] = slug
     env.tests.update({
@@ -52,7 +52,7 @@ def to_html(doc: Document, pngs: dict[str, bytes]) -> str:
     str
     """
     env = _environment()
-    css = resources.files("wingrs.report").joinpath("templates/style.css").read_text(encoding="utf-8")
+    css = resources.files("wingrs.report.document").joinpath("templates/style.css").read_text(encoding="utf-8")
     images = {k: base64.b64encode(v).decode("ascii") for k, v in pngs.items()}
     template = env.get_template("report.html.j2")  # type: ignore[attr-defined]
     return str(template.render(doc=doc, css=css, images=images))

@@ -4,7 +4,7 @@ Holds: :func:`default_designs` (the report default of every method of
 :mod:`wingrs.design.registry` that has one, each skipped with its reason where it does not
 apply), :func:`report_choices` and :func:`default_settings`. These
 are choices of ``wingrs report``, not library defaults: pass your own designs and
-:class:`~wingrs.report.study.StudySettings` to :func:`wingrs.report.model_report`.
+:class:`~wingrs.report.study.compute.StudySettings` to :func:`wingrs.report.model_report`.
 """
 
 from __future__ import annotations
@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from ..design.registry import METHODS
-from ..errors import DesignError, InputError
-from ..model import WingModel
+from ...design.registry import METHODS
+from ...errors import DesignError, InputError
+from ...model import WingModel
+from .compute import StudySettings, Units
 from .runs import DisturbanceModel
-from .study import StudySettings, Units
 
 __all__ = ["default_designs", "default_settings", "report_choices"]
 

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..metrics import step_info
-from ..simulate import TimeResponse
-from ..thesis.cases import SPEEDS
+from ...metrics import step_info
+from ...simulate import TimeResponse
+from ...thesis.cases import SPEEDS
 from .data import ReproductionData
 
 __all__ = ["Claim", "check_claims", "SUPPORTED", "CONTRADICTED", "PARTLY"]

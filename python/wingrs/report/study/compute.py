@@ -19,14 +19,14 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import DiskMargin, closed_loop_flutter, closed_loop_poles, disk_margins, state_matrices
-from ..closedloop import ClosedLoop
-from ..design import Design
-from ..errors import DesignError
-from ..metrics import StepEffort, step_effort
-from ..model import PoleSweep, StabilityBoundary, WingModel
-from ..simulate import TimeResponse
-from ..sweep import sweep_rows
+from ...analysis import DiskMargin, closed_loop_flutter, closed_loop_poles, disk_margins, state_matrices
+from ...closedloop import ClosedLoop
+from ...design import Design
+from ...errors import DesignError
+from ...metrics import StepEffort, step_effort
+from ...model import PoleSweep, StabilityBoundary, WingModel
+from ...simulate import TimeResponse
+from ...sweep import sweep_rows
 from .runs import DisturbanceModel, steps
 
 __all__ = ["Units", "StudySettings", "DesignStudy", "SweepCell", "ModelStudy", "study_model", "vg_points"]

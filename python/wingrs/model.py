@@ -27,11 +27,11 @@ from .gustinput import GustInput, as_gust, gust_to_dict
 from .lags import AeroLag, as_lags, lag_to_dict
 from .modelforms import ModelForms
 from .modelmeta import describe
-from .stability import OpenLoopAnalysis, PoleSweep, StabilityBoundary, StabilityScans
+from .stability import ModelScans, OpenLoopAnalysis, PoleSweep, StabilityBoundary
 
 __all__ = ["WingModel", "StabilityBoundary", "PoleSweep", "OpenLoopAnalysis"]
 
-class WingModel(ModelForms, StabilityScans):
+class WingModel(ModelForms, ModelScans):
     """An m-degree-of-freedom wing model ``M(s, v) q = f + delta``.
 
     Its evaluations (:meth:`determinant`, :meth:`numerator`, :meth:`transfer_matrix`,

@@ -1,7 +1,7 @@
 """The wing model's stability scans and their results: stability boundaries, pole sweeps
 and the open-loop analysis.
 
-Holds :class:`StabilityScans` (the scan methods of :class:`wingrs.WingModel`, which run in
+Holds :class:`ModelScans` (the scan methods of :class:`wingrs.WingModel`, which run in
 the Rust core, ``rust/src/model/scan.rs``) and plain result objects (comparable, picklable,
 JSON-ready through ``to_dict``).
 """
@@ -33,7 +33,7 @@ class _Model(Protocol):
     def poles(self, v: float) -> np.ndarray: ...
     def to_dict(self, plain: bool = False) -> dict[str, Any]: ...
 
-__all__ = ["StabilityBoundary", "PoleSweep", "OpenLoopAnalysis", "StabilityScans", "AXIS_TOL", "DEFAULT_V_MAX",
+__all__ = ["StabilityBoundary", "PoleSweep", "OpenLoopAnalysis", "ModelScans", "AXIS_TOL", "DEFAULT_V_MAX",
            "axis_tolerance", "boundary_from_core"]
 
 #: Default tolerance that separates a pole "on the imaginary axis" from an unstable one:
@@ -272,7 +272,7 @@ def boundary_from_core(kind: str, v_max: float, tol: float, res: Any) -> Stabili
                              mode_frequency=res.mode_frequency, marginal_at_zero=marginal, axis_tol=tol)
 
 
-class StabilityScans:
+class ModelScans:
     """The stability scans of :class:`wingrs.WingModel` (a base class: it needs the model's
     ``_core``, ``size`` and ``speed_range``)."""
 

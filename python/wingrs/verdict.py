@@ -1,5 +1,5 @@
-"""Stability verdicts of a spectrum: the one rule of the design layer, the closed loops, the
-closed-loop flutter scans and the sweeps.
+"""The stability vocabulary: the verdict of a spectrum (the one rule of the design layer, the closed
+loops, the closed-loop flutter scans and the sweeps) and :class:`Mode`, one pole and what is known of it.
 
 The rule is the model layer's (:data:`wingrs.stability.AXIS_TOL`, the tolerance of
 :meth:`wingrs.WingModel.flutter_speed`): a pole ``p`` is unstable when ``Re p > axis_tol |p|``
@@ -9,19 +9,24 @@ structure, a lag state at ``v = 0``) or ``"unstable"``. A pole whose modulus is 
 ``axis_tol`` times the largest modulus of its spectrum counts as at the origin (rounding of a
 zero eigenvalue), so on the axis.
 
-Holds: :data:`VERDICTS`, :func:`axis_distances`, :func:`axis_margin`, :func:`stability_verdict`.
+Holds: :data:`VERDICTS`, :func:`axis_distances`, :func:`axis_margin`, :func:`stability_verdict` and
+:class:`Mode` (the engine's record of a system, :class:`wingrs.Stability`, lists its unstable and marginal
+modes; :func:`wingrs.analysis.modal_analysis` gives each mode of a loop with its visibility).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from .errors import InputError
+from .lti import damping
 from .stability import AXIS_TOL, axis_tolerance
 
-__all__ = ["VERDICTS", "axis_distances", "axis_margin", "stability_verdict"]
+__all__ = ["VERDICTS", "axis_distances", "axis_margin", "stability_verdict", "Mode"]
 
 #: The three verdicts of :func:`stability_verdict`, best first.
 VERDICTS = ("stable", "marginal", "unstable")
@@ -114,3 +119,72 @@ def stability_verdict(poles: Any, axis_tol: float = AXIS_TOL) -> str:
     if np.any(origin | (np.abs(p.real) <= tol * np.abs(p))):
         return "marginal"
     return "stable"
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One mode of a linear system: a pole (an eigenvalue of its state matrix) and what is known of it.
+
+    Attributes
+    ----------
+    eigenvalue : complex
+        The pole.
+    multiplier : float or None
+        ``|mu|``, the factor by which one integration step multiplies the mode (the engine's record;
+        None where no step was taken).
+    controllability : mapping of str to float
+        Input group -> ``|w^H B| / (|w| |B|)`` (0: uncontrollable from that group; empty: not measured).
+    observability : float or None
+        ``|C_y v| / (|C_y| |v|)`` from the deflections (0: unobservable; None: not measured).
+    """
+
+    eigenvalue: complex
+    multiplier: float | None = None
+    controllability: Mapping[str, float] = field(default_factory=dict, hash=False)
+    observability: float | None = None
+
+    @property
+    def pole(self) -> complex:
+        """The pole (:attr:`eigenvalue`)."""
+        return self.eigenvalue
+
+    @property
+    def wn(self) -> float:
+        """Natural frequency ``|p|``."""
+        return float(damping(np.array([self.eigenvalue]))[0][0])
+
+    @property
+    def zeta(self) -> float:
+        """Damping ratio ``-Re p / |p|``."""
+        return float(damping(np.array([self.eigenvalue]))[1][0])
+
+    @property
+    def frequency(self) -> float:
+        """``|Im p|`` in rad per time unit."""
+        return abs(self.eigenvalue.imag)
+
+    @property
+    def growth_rate(self) -> float:
+        """``Re p`` in 1 per time unit."""
+        return self.eigenvalue.real
+
+    def hidden(self, tol: float = 1e-6) -> list[str]:
+        """Input groups from which this mode is (nearly) uncontrollable, and ``"y"`` if it is unobservable.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Threshold below which a measure counts as zero.
+        """
+        from ._validation import as_positive
+
+        t = as_positive(tol, "tol", allow_zero=True)
+        out = [g for g, c in self.controllability.items() if c < t]
+        if self.observability is not None and self.observability < t:
+            out.append("y")
+        return out
+
+    def __str__(self) -> str:
+        lam = self.eigenvalue
+        return (f"eigenvalue {lam.real:.6g}{lam.imag:+.6g}j ({self.frequency:.6g} rad/s, "
+                f"growth rate {self.growth_rate:.6g} 1/s)")

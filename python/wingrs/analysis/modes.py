@@ -1,56 +1,19 @@
 """Closed-loop modes and how visible they are: controllability from each input group, observability from y.
 
-Holds: :class:`Mode`, :func:`modal_analysis` and :func:`hidden_modes`.
+Holds: :func:`modal_analysis` and :func:`hidden_modes`; each mode is a :class:`wingrs.verdict.Mode`
+(re-exported) with its controllability and observability.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
 from .._validation import as_positive
 from ..closedloop import ClosedLoop
 from ..errors import DesignError, InputError
-from ..lti import damping
+from ..verdict import Mode
 
 __all__ = ["Mode", "modal_analysis", "hidden_modes"]
-
-
-@dataclass(frozen=True)
-class Mode:
-    """One closed-loop mode and how visible it is.
-
-    Attributes
-    ----------
-    pole : complex
-    wn, zeta : float
-        Natural frequency and damping ratio.
-    controllability : dict
-        Input group -> ``|w^H B| / (|w| |B|)`` (0: uncontrollable from that group).
-    observability : float
-        ``|C_y v| / (|C_y| |v|)`` from the deflections (0: unobservable).
-    """
-
-    pole: complex
-    wn: float
-    zeta: float
-    controllability: dict[str, float]
-    observability: float
-
-    def hidden(self, tol: float = 1e-6) -> list[str]:
-        """Input groups from which this mode is (nearly) uncontrollable, and 'y' if unobservable.
-
-        Parameters
-        ----------
-        tol : float, optional
-            Threshold below which a measure counts as zero.
-        """
-        t = as_positive(tol, "tol", allow_zero=True)
-        out = [g for g, c in self.controllability.items() if c < t]
-        if self.observability < tol:
-            out.append("y")
-        return out
 
 
 def modal_analysis(output_loop: ClosedLoop, force_loop: ClosedLoop | None = None) -> list[Mode]:
@@ -95,14 +58,13 @@ def modal_analysis(output_loop: ClosedLoop, force_loop: ClosedLoop | None = None
         Bs["force disturbances"] = fs.B[:, [fs.input_index(d) for d in force_loop.delta_labels]]
     Cy = sysm.C[[sysm.output_index(o) for o in output_loop.y_labels]]
     modes = []
-    wn, zeta = damping(lam)
     for i in range(lam.size):
         w = W[i]
         v = V[:, i]
         ctr = {g: float(np.linalg.norm(w @ B) / (np.linalg.norm(w) * max(np.linalg.norm(B), 1e-300)))
                for g, B in Bs.items()}
         obs = float(np.linalg.norm(Cy @ v) / (np.linalg.norm(Cy) * np.linalg.norm(v)))
-        modes.append(Mode(complex(lam[i]), float(wn[i]), float(zeta[i]), ctr, obs))
+        modes.append(Mode(complex(lam[i]), controllability=ctr, observability=obs))
     return sorted(modes, key=lambda md: (md.zeta, -md.pole.imag))
 
 

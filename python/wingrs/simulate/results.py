@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..verdict import Mode
 
 __all__ = ["RunStatus", "Mode", "Stability", "TimeResponse", "SummaryResult"]
 
@@ -72,36 +73,6 @@ def _same(a: Any, b: Any) -> bool:
 
 def _same_fields(a: object, b: object) -> bool:
     return type(a) is type(b) and _same(vars(a), vars(b))
-
-
-@dataclass(frozen=True)
-class Mode:
-    """One mode of the system: an eigenvalue of A and what one step does to it.
-
-    Attributes
-    ----------
-    eigenvalue : complex
-    multiplier : float
-        ``|mu|``, the factor by which one step multiplies the mode.
-    """
-
-    eigenvalue: complex
-    multiplier: float
-
-    @property
-    def frequency(self) -> float:
-        """``|Im lambda|`` in rad/s."""
-        return abs(self.eigenvalue.imag)
-
-    @property
-    def growth_rate(self) -> float:
-        """``Re lambda`` in 1/s."""
-        return self.eigenvalue.real
-
-    def __str__(self) -> str:
-        lam = self.eigenvalue
-        return (f"eigenvalue {lam.real:.6g}{lam.imag:+.6g}j ({self.frequency:.6g} rad/s, "
-                f"growth rate {self.growth_rate:.6g} 1/s)")
 
 
 @dataclass(frozen=True)

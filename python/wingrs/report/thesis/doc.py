@@ -220,7 +220,8 @@ def _beyond(r: Reproduction) -> Section:
             cc = md.controllability
             hid.append([name, f"{fmt(md.pole.real, 5)} + {fmt(md.pole.imag, 6)}j", fmt(md.zeta, 3),
                         fmt(cc["references"], 2), fmt(cc["output disturbances"], 2),
-                        fmt(cc.get("force disturbances", float("nan")), 2), fmt(md.observability, 2)])
+                        fmt(cc.get("force disturbances", float("nan")), 2),
+                        fmt(float("nan") if md.observability is None else md.observability, 2)])
     place: list[list[Cell]] = [[p["design"], p["plant"], p["disturbance"], f"{fmt(p['energy'][0], 4)}",
                                 " / ".join(fmt(x, 3) for x in p["rms"]), f"{p['diverged']} of {p['runs']}"]
                                for p in b.placement]

@@ -12,7 +12,8 @@ MODULES = ["wingrs", "wingrs.design", "wingrs.analysis", "wingrs.metrics", "wing
            "wingrs.report", "wingrs.poly", "wingrs.lti", "wingrs.closedloop", "wingrs.simulate", "wingrs.design.lqg",
            "wingrs.design.circuit", "wingrs.verdict", "wingrs.model", "wingrs.stability", "wingrs.modelfile",
            "wingrs.modelmeta",
-           "wingrs.models", "wingrs.lags", "wingrs.modelforms", "wingrs.aero", "wingrs.aero.functions",
+           "wingrs.models", "wingrs.lags", "wingrs.lags.forms", "wingrs.lags.term", "wingrs.modelforms", "wingrs.aero",
+           "wingrs.aero.functions",
            "wingrs.aero.rfa", "wingrs.aero.frequency", "wingrs.aero.pk", "wingrs.aero.gust", "wingrs.models.gust",
            "wingrs.models.section"]
 

@@ -37,11 +37,12 @@ LAYERS: tuple[Layer, ...] = (
           "stage); BLAS on one thread for work on small matrices; shared plotting helpers; this table"),
     Layer("linear systems", ("poly", "lti"),
           "polynomial matrices; `TransferMatrix`, `StateSpace` (to python-control and scipy)"),
-    Layer("model", ("model", "modelforms", "modelmeta", "modelfile", "modeltoml", "gustinput", "lags", "stability",
+    Layer("model", ("model", "modelforms", "modelmeta", "modelfile", "modeltoml", "gustinput", "lags/", "stability",
                     "verdict"),
-          "`WingModel` and its metadata, its evaluations and model files (and the TOML text of their values); the "
-          "aerodynamic lag terms; the gust input (`GustInput`, a model file's `[gust]` table); poles, flutter and "
-          "divergence scans; the one stability rule (stable / marginal / unstable, `AXIS_TOL`)"),
+          "`WingModel` and its metadata, its evaluations and model files (and the TOML text of their values); its "
+          "aerodynamic lag terms and the registry of the forms they are stated in (`lags/`, one module per form); "
+          "the gust input (`GustInput`, a model file's `[gust]` table); poles, flutter and divergence scans; the "
+          "stability vocabulary (`verdict`: stable / marginal / unstable, `AXIS_TOL`, `Mode`)"),
     Layer("aerodynamics", ("aero/",),
           "Theodorsen's function, rational-function fits, frequency-domain models, p-k and k methods, gust filters "
           "and gust loads (`gust_loads`)"),

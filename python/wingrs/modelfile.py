@@ -39,8 +39,11 @@ per term::
     beta = 0.0455                    # > 0
     D = [[...], [...]]               # m x m; or E = (m x r) and F = (r x m) with D = E F
 
-In an ``.npz`` archive the lag matrices are the members ``lag<j>_D`` (or ``lag<j>_E`` and
-``lag<j>_F``) and ``meta`` holds ``reference_length`` and ``lags = [{"beta": ...}, ...]``.
+A table may name its form (``form = "roger"``, ``"factored"`` or any registered in
+:data:`wingrs.lags.LAG_FORMS`) and give that form's fields; without ``form`` it is ``roger`` (``D``)
+or ``factored`` (``E`` and ``F``). In an ``.npz`` archive the lag arrays are the members ``lag<j>_D``
+(or ``lag<j>_E`` and ``lag<j>_F``, or a form's other array fields) and ``meta`` holds
+``reference_length`` and ``lags = [{"beta": ...}, ...]`` (each table's other fields).
 
 A vertical-gust input (optional; see :mod:`wingrs.gustinput`), the loads
 ``f = v force Psi(s b / v) w_g`` and the turbulence ``wingrs report`` compares them in::
@@ -73,6 +76,7 @@ import numpy as np
 
 from ._validation import MAX_DOF, as_square_or_zero
 from .errors import InputError
+from .lags import MAX_LAG_STATES, array_fields
 from .modeltoml import toml_float, toml_matrix, toml_str
 
 if sys.version_info >= (3, 11):
@@ -108,7 +112,6 @@ FORMAT_VERSION = 1
 #: Largest model file read (a 16 x 16 model written in full takes about 40 kB).
 MAX_FILE_BYTES = 1 << 20
 _TOP_LEVEL = {"version", "matrices", "reference_length", "lags", "gust", *META_FIELDS}
-_LAG_MATRICES = ("D", "E", "F")
 _GUST_MEMBER = "gust_force"
 
 
@@ -130,6 +133,18 @@ def located(exc: InputError, source: str, given: Mapping[str, str] | None = None
         if written != canon and (f"`{canon}`" in msg or f" {canon}:" in msg or f" {canon} " in msg):
             msg += f" (`matrices.{written}` in the file)"
     return type(exc)(f"{source}: {msg}")
+
+
+def _nested_array(value: Any, field: str) -> Any:
+    """An array field of a lag table: a matrix (checked by :func:`_nested_matrix`) or a list of numbers."""
+    if isinstance(value, (list, tuple)) and value and not any(isinstance(x, (list, tuple)) for x in value):
+        if len(value) > MAX_LAG_STATES:
+            raise InputError(f"`{field}` has {len(value)} entries; at most {MAX_LAG_STATES} are supported")
+        for i, x in enumerate(value):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise InputError(f"`{field}[{i}]` must be a number; got {_show(x)}")
+        return value
+    return _nested_matrix(value, field)
 
 
 def _nested_matrix(value: Any, field: str) -> Any:
@@ -252,7 +267,8 @@ def _parse_lags(lags: Any, prefix: str) -> list[dict[str, Any]]:
     for j, item in enumerate(lags):
         if not isinstance(item, Mapping):
             raise InputError(f"`{prefix}lags[{j}]` must be a table with beta and D (or E and F); got {_show(item)}")
-        out.append({k: (_nested_matrix(v, f"{prefix}lags[{j}].{k}") if k in _LAG_MATRICES else v)
+        arrays = array_fields()
+        out.append({k: (_nested_array(v, f"{prefix}lags[{j}].{k}") if k in arrays else v)
                     for k, v in item.items()})
     return out
 
@@ -377,7 +393,7 @@ def _npz_to_dict(arrays: dict[str, np.ndarray]) -> dict[str, Any]:
 def _lag_member(key: str) -> tuple[int, str] | None:
     """``(j, "D")`` for the member name ``lag<j>_D`` (likewise E, F), else None."""
     head, _, kind = key.partition("_")
-    if not head.startswith("lag") or kind not in _LAG_MATRICES or not head[3:].isdigit() or len(head) > 8:
+    if not head.startswith("lag") or kind not in array_fields() or not head[3:].isdigit() or len(head) > 8:
         return None
     return int(head[3:]), kind
 
@@ -428,10 +444,9 @@ def write(path: str | os.PathLike[str], data: Mapping[str, Any], *, header: str 
             if data.get("reference_length") is not None:
                 meta["reference_length"] = data["reference_length"]
             if data.get("lags"):
-                meta["lags"] = [{"beta": lag["beta"]} for lag in data["lags"]]
+                meta["lags"] = [{k: v for k, v in lag.items() if np.ndim(v) == 0} for lag in data["lags"]]
                 for j, lag in enumerate(data["lags"]):
-                    members.update({f"lag{j}_{k}": np.asarray(lag[k], dtype=float)
-                                    for k in _LAG_MATRICES if k in lag})
+                    members.update({f"lag{j}_{k}": np.asarray(v, dtype=float) for k, v in lag.items() if np.ndim(v)})
             if data.get("gust") is not None:
                 meta["gust"] = {k: v for k, v in data["gust"].items() if k != "force"}
                 members[_GUST_MEMBER] = np.asarray(data["gust"]["force"], dtype=float)
@@ -479,12 +494,22 @@ def to_toml(data: Mapping[str, Any], header: str = "") -> str:
             lines.append(f"# {_MEANING[key]}")
             lines.append(f"{key} = {toml_matrix(data['matrices'][key])}")
     for lag in data.get("lags") or ():
-        lines += ["", "# aerodynamic lag term v^2 D s / (s + beta v / b), D = E F when factored", "[[lags]]",
-                  f"beta = {toml_float(lag['beta'])}"]
-        lines += [f"{k} = {toml_matrix(lag[k], zero=False)}" for k in _LAG_MATRICES if k in lag]
+        lines += ["", "# aerodynamic lag term v^2 D s / (s + beta v / b), D = E F when factored", "[[lags]]"]
+        lines += [f"{k} = {_toml_value(v)}" for k, v in lag.items()]
     if data.get("gust") is not None:
         lines += _toml_gust(data["gust"])
     return "\n".join(lines) + "\n"
+
+
+def _toml_value(v: Any) -> str:
+    """A lag table's value as TOML: a string, a number, a list of numbers or a matrix."""
+    if isinstance(v, str):
+        return toml_str(v)
+    if np.ndim(v) == 0:
+        return toml_float(v)
+    if np.ndim(v) == 1:
+        return "[" + ", ".join(toml_float(x) for x in np.asarray(v, dtype=float)) + "]"
+    return toml_matrix(v, zero=False)
 
 
 def _toml_gust(gust: Mapping[str, Any]) -> list[str]:

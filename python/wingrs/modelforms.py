@@ -221,8 +221,7 @@ class ModelForms:
         """
         names = self.dofs + [f"d{n}" for n in self.dofs]
         for j, lag in enumerate(self._lags):
-            labels = self.dofs if lag.full else [str(k) for k in range(lag.states)]
-            names += [f"lag{j}[{x}]" for x in labels]
+            names += lag.state_labels(j, self.dofs)
         return names
 
     def state_space(self, v: float, reduced: bool = False,

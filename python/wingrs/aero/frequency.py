@@ -39,7 +39,7 @@ class WingModelForces:
     def __init__(self, model: WingModel) -> None:
         self.B, self.C = model.B, model.C
         self.b = model.reference_length or 1.0
-        self.lags = [(lag.D, lag.beta) for lag in model.lags]
+        self.lags = model.lags
 
     def __call__(self, k: np.ndarray) -> np.ndarray:
         """The forces at reduced frequencies ``k``, shape (K, m, m).
@@ -49,10 +49,11 @@ class WingModelForces:
         k : ndarray
             Reduced frequencies (>= 0).
         """
-        p = (1j * np.asarray(k, dtype=float))[:, None, None]
+        ik = 1j * np.asarray(k, dtype=float)
+        p = ik[:, None, None]
         out = -(self.B * p / self.b + self.C)
-        for D, beta in self.lags:
-            out = out - D * (p / (p + beta))
+        for lag in self.lags:
+            out = out - lag.forces(ik)
         return np.asarray(out)
 
 

@@ -93,7 +93,7 @@ class RationalAero(ValueEquality):
         p = (1j * kk)[:, None, None]
         out = self.Q0 + p * self.Q1 + p**2 * self.Q2
         for lag in self.lags:
-            out = out + (p / (p + lag.beta)) * lag.D
+            out = out + lag.forces(1j * kk)
         return np.asarray(out)
 
     def wing_model(self, A0: Any, A1: Any, A2: Any, *, dynamic_pressure: float = 1.0,

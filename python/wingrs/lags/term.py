@@ -1,4 +1,4 @@
-"""Aerodynamic lag terms of a wing model (Roger's form) and their checks.
+"""The aerodynamic lag term a wing model is built from (Roger's form, realised as states) and its checks.
 
 A wing model with lags is
 
@@ -10,28 +10,31 @@ variable ``p = s b / v`` a lag term is ``v^2 D_j p / (p + beta_j)``: Roger's for
 rational-function approximation of the generalised aerodynamic forces, and the form of
 R. T. Jones' approximation of Theodorsen's function.
 
-``D_j`` may be given in full (``m x m``: ``m`` lag states, ``x_j = s / (s + a_j) q``) or
-factored, ``D_j = E_j F_j`` with ``E_j`` ``m x r`` and ``F_j`` ``r x m`` (``r`` lag states
-``x_j' = F_j q' - a_j x_j``, force ``v^2 E_j x_j``): a rank-one term, as from a
-minimum-state fit or a typical section, then costs one state instead of ``m``.
+``D_j`` is held factored, ``D_j = E_j F_j`` with ``E_j`` ``m x r`` and ``F_j`` ``r x m`` (``r`` lag
+states ``x_j' = F_j q' - a_j x_j``, force ``v^2 E_j x_j``); a full ``D`` is ``E = D``, ``F = I`` (``m``
+states, ``x_j = s / (s + a_j) q``). This is what the Rust core integrates, whatever form a lag was
+stated in (:mod:`wingrs.lags.forms`).
 
-Holds: :class:`AeroLag`, :func:`as_lags` (the one validation site of ``lags`` and
-``reference_length``), :func:`lag_to_dict` and :func:`lag_from_fields` (the model-file form).
+Holds: :class:`AeroLag` (its forces at harmonic motion and the names of its states),
+:func:`full_term` and :func:`factored_term` (the checks of the two shapes), :func:`as_beta`,
+:func:`as_reference_length`, :func:`lag_to_dict` (the model-file form of a term) and
+:data:`MAX_LAG_STATES`.
 """
 
 from __future__ import annotations
 
 import numbers
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ._validation import as_matrix, as_positive
-from .errors import InputError
+from .._validation import as_matrix, as_positive
+from ..errors import InputError
 
-__all__ = ["AeroLag", "as_lags", "as_reference_length", "lag_to_dict", "MAX_LAG_STATES"]
+__all__ = ["AeroLag", "full_term", "factored_term", "as_beta", "as_reference_length", "lag_to_dict", "MAX_LAG_STATES",
+           "show"]
 
 #: Largest total number of lag states of one model.
 MAX_LAG_STATES = 64
@@ -80,6 +83,35 @@ class AeroLag:
         """
         return -self.beta * float(v) / reference_length
 
+    def forces(self, p: Any) -> np.ndarray:
+        """The term's forces per ``v^2`` at reduced frequencies ``p = s b / v``: ``D p / (p + beta)``.
+
+        Parameters
+        ----------
+        p : array_like
+            Reduced frequencies (``i k`` for harmonic motion), shape (K,).
+
+        Returns
+        -------
+        ndarray, shape (K, m, m)
+        """
+        pp = np.asarray(p, dtype=complex).reshape(-1, 1, 1)
+        return np.asarray(self.D * (pp / (pp + self.beta)))
+
+    def state_labels(self, j: int, dofs: Sequence[str]) -> list[str]:
+        """The names of this term's states as the ``j``-th lag of a model with these degrees of freedom:
+        ``lag<j>[<dof>]`` for a full ``D`` (the state ``s / (s + a_j) q``), ``lag<j>[<k>]`` for a factored one.
+
+        Parameters
+        ----------
+        j : int
+            The term's index among the model's lags.
+        dofs : sequence of str
+            The model's degrees of freedom.
+        """
+        labels = list(dofs) if self.full else [str(k) for k in range(self.states)]
+        return [f"lag{j}[{x}]" for x in labels]
+
     def _key(self) -> tuple[Any, ...]:
         return (self.beta, self.full, self.E.shape, self.E.tobytes(), self.F.shape, self.F.tobytes())
 
@@ -102,28 +134,38 @@ def _frozen(a: np.ndarray) -> np.ndarray:
     return a
 
 
-def _one_lag(item: Any, j: int, m: int) -> AeroLag:
-    name = f"lags[{j}]"
-    if isinstance(item, AeroLag):
-        if item.E.shape[0] != m:
-            raise InputError(f"`{name}` is a lag of a {item.E.shape[0]}-DOF model; this model has m = {m}")
-        return item
-    if isinstance(item, Mapping):
-        return lag_from_fields(item, name, m)
-    if isinstance(item, (str, bytes)) or not isinstance(item, Sequence) or len(item) not in (2, 3):
-        raise InputError(f"`{name}` must be (D, beta) or (E, F, beta); got {_show(item)}")
-    if len(item) == 2:
-        return _make(name, m, beta=item[1], D=item[0])
-    return _make(name, m, beta=item[2], E=item[0], F=item[1])
+def full_term(name: str, m: int, beta: Any, D: Any) -> AeroLag:
+    """A checked term ``v^2 D s / (s + beta v / b)`` with a full ``D`` (m lag states).
 
-
-def _make(name: str, m: int, *, beta: Any, D: Any = None, E: Any = None, F: Any = None) -> AeroLag:
+    Parameters
+    ----------
+    name : str
+        The term's name in messages (``lags[0]``).
+    m : int
+        Degrees of freedom of the model.
+    beta, D : float, array_like (m, m)
+        The lag coefficient and the coefficient matrix.
+    """
     b = as_beta(beta, f"{name}.beta")
-    if D is not None:
-        d = as_matrix(D, f"{name}.D")
-        if d.shape != (m, m):
-            raise InputError(f"`{name}.D` must be {m} x {m} (like A0); got shape {d.shape}")
-        return AeroLag(b, _frozen(d), _frozen(np.eye(m)), True)
+    d = as_matrix(D, f"{name}.D")
+    if d.shape != (m, m):
+        raise InputError(f"`{name}.D` must be {m} x {m} (like A0); got shape {d.shape}")
+    return AeroLag(b, _frozen(d), _frozen(np.eye(m)), True)
+
+
+def factored_term(name: str, m: int, beta: Any, E: Any, F: Any) -> AeroLag:
+    """A checked term ``v^2 E F s / (s + beta v / b)`` (``E`` m x r, ``F`` r x m: r lag states, r <= m).
+
+    Parameters
+    ----------
+    name : str
+        The term's name in messages (``lags[0]``).
+    m : int
+        Degrees of freedom of the model.
+    beta, E, F : float, array_like
+        The lag coefficient and the factors of ``D = E F``.
+    """
+    b = as_beta(beta, f"{name}.beta")
     e, f = as_matrix(E, f"{name}.E"), as_matrix(F, f"{name}.F")
     r = e.shape[1]
     if e.shape[0] != m:
@@ -146,38 +188,10 @@ def as_beta(x: Any, name: str) -> float:
         Its name in messages.
     """
     if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.ndarray)):
-        raise InputError(f"`{name}` must be a number > 0 (the lag root is -beta v / b); got {_show(x)}")
+        raise InputError(f"`{name}` must be a number > 0 (the lag root is -beta v / b); got {show(x)}")
     if isinstance(x, np.ndarray) and x.ndim != 0:
         raise InputError(f"`{name}` must be a number > 0; got an array of shape {x.shape}")
     return as_positive(float(x), name)
-
-
-def lag_from_fields(fields: Mapping[str, Any], name: str, m: int) -> AeroLag:
-    """A lag from ``{"beta": ..., "D": ...}`` or ``{"beta": ..., "E": ..., "F": ...}``.
-
-    Parameters
-    ----------
-    fields : mapping
-        The table of one lag.
-    name : str
-        Its name in messages (``lags[0]``).
-    m : int
-        Degrees of freedom of the model.
-    """
-    keys = set(fields)
-    unknown = keys - {"beta", "D", "E", "F"}
-    if unknown:
-        raise InputError(f"unknown field `{name}.{sorted(unknown)[0]}`; a lag has beta and D (or E and F)")
-    if "beta" not in keys:
-        raise InputError(f"missing field `{name}.beta` (the lag root is -beta v / b)")
-    if "D" in keys and keys & {"E", "F"}:
-        raise InputError(f"`{name}` gives D and E/F; give either D or both E and F")
-    if "D" in keys:
-        return _make(name, m, beta=fields["beta"], D=fields["D"])
-    if not {"E", "F"} <= keys:
-        missing = "D" if not keys & {"E", "F"} else ("F" if "E" in keys else "E")
-        raise InputError(f"missing field `{name}.{missing}` (a lag has D, or E and F with D = E F)")
-    return _make(name, m, beta=fields["beta"], E=fields["E"], F=fields["F"])
 
 
 def as_reference_length(x: Any) -> float | None:
@@ -191,40 +205,8 @@ def as_reference_length(x: Any) -> float | None:
     if x is None:
         return None
     if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.ndarray)):
-        raise InputError(f"`reference_length` must be a length > 0 (the b of p = s b / v); got {_show(x)}")
+        raise InputError(f"`reference_length` must be a length > 0 (the b of p = s b / v); got {show(x)}")
     return as_positive(float(x), "reference_length")
-
-
-def as_lags(lags: Any, m: int, reference_length: Any) -> tuple[tuple[AeroLag, ...], float | None]:
-    """Checked lag terms and reference length of an ``m``-DOF model.
-
-    Parameters
-    ----------
-    lags : sequence or None
-        Items ``(D, beta)``, ``(E, F, beta)``, mappings with those keys, or :class:`AeroLag`.
-    m : int
-        Degrees of freedom.
-    reference_length : float or None
-        Required (> 0) when there are lags.
-
-    Returns
-    -------
-    lags : tuple of AeroLag
-    reference_length : float or None
-    """
-    ref = as_reference_length(reference_length)
-    if lags is None:
-        return (), ref
-    if isinstance(lags, (str, bytes, Mapping, np.ndarray)) or not isinstance(lags, Sequence):
-        raise InputError(f"`lags` must be a list of (D, beta) or (E, F, beta) terms; got {_show(lags)}")
-    out = tuple(_one_lag(item, j, m) for j, item in enumerate(lags))
-    total = sum(lag.states for lag in out)
-    if total > MAX_LAG_STATES:
-        raise InputError(f"`lags` add {total} lag states; at most {MAX_LAG_STATES} are supported")
-    if out and ref is None:
-        raise InputError("missing `reference_length`: a model with lags needs the b of its lag roots "
-                         "-beta v / b (the semichord for a section; 1 for a nondimensional model)")
-    return out, ref
 
 
 def lag_to_dict(lag: AeroLag, plain: bool = False) -> dict[str, Any]:
@@ -243,6 +225,13 @@ def lag_to_dict(lag: AeroLag, plain: bool = False) -> dict[str, Any]:
     return {"beta": lag.beta, "E": conv(lag.E), "F": conv(lag.F)}
 
 
-def _show(x: Any) -> str:
+def show(x: Any) -> str:
+    """A value, shortened for a message.
+
+    Parameters
+    ----------
+    x : object
+        The value.
+    """
     text = repr(x)
     return text if len(text) <= 60 else text[:57] + "..."

@@ -47,7 +47,8 @@ def test_a_registration_is_checked():
         MethodOption("--y", "y", "number", "y", values="n")
     with pytest.raises(wingrs.InputError, match="a flag '--name'"):
         MethodOption("y", "y", "number", "y")
-    with pytest.raises(wingrs.InputError, match="unknown design method 'pid'; the methods are least-effort"):
+    with pytest.raises(wingrs.InputError,
+                       match="unknown design method 'pid' \\(one of least-effort, nyquist-array, lqg, static\\)"):
         design_method("pid")
     assert list(METHODS) == ["least-effort", "nyquist-array", "lqg", "static"]
 

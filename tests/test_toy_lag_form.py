@@ -56,7 +56,8 @@ def test_a_model_file_names_the_form(toy, tmp_path):
     assert WingModel.from_file(path) == _by_hand()
     bad = tmp_path / "bad.toml"
     bad.write_text(toml.replace("toy-minimum-state", "minimum"))
-    with pytest.raises(InputError, match="`lags\\[0\\].form` must be a lag form, one of"):
+    with pytest.raises(InputError, match="`lags\\[0\\].form` must be a registered lag form \\(one of roger, factored, "
+                                         "toy-minimum-state\\)"):
         WingModel.from_file(bad)
 
 

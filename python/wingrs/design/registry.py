@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .._registry import Registry
 from ..errors import DesignError, InputError
 from ..model import WingModel
 from ._plant import design_speed
@@ -156,9 +157,21 @@ class DesignMethod:
         raise KeyError(f"{self.name} has no option setting {keyword!r}")
 
 
-_METHODS: dict[str, DesignMethod] = {}
+def _fits(method: DesignMethod, methods: Mapping[str, DesignMethod]) -> None:
+    """A flag another method declares too must mean the same; a keyword is always set by the same flag."""
+    flags = {o.flag: o for m in methods.values() for o in m.options}
+    keywords = {o.keyword: o.flag for m in methods.values() for o in m.options}
+    for opt in method.options:
+        same = flags.get(opt.flag)
+        if same is not None and (same.keyword, same.kind, same.values) != (opt.keyword, opt.kind, opt.values):
+            raise InputError(f"{method.name}: {opt.flag} is declared by another method with another meaning")
+        if keywords.get(opt.keyword, opt.flag) != opt.flag:
+            raise InputError(f"{method.name}: keyword {opt.keyword!r} is set by {keywords[opt.keyword]} elsewhere")
+
+
+_REGISTRY = Registry("design method", DesignMethod, _fits)
 #: The registered design methods, by name, in registration order (read-only: see :func:`register_method`).
-METHODS: Mapping[str, DesignMethod] = MappingProxyType(_METHODS)
+METHODS: Mapping[str, DesignMethod] = _REGISTRY.entries
 
 
 def register_method(method: DesignMethod) -> DesignMethod:
@@ -175,20 +188,7 @@ def register_method(method: DesignMethod) -> DesignMethod:
     DesignMethod
         ``method``.
     """
-    if not isinstance(method, DesignMethod):
-        raise InputError(f"`method` must be a DesignMethod; got {type(method).__name__}")
-    if method.name in _METHODS:
-        raise InputError(f"a design method named {method.name!r} is registered already")
-    flags = {o.flag: o for m in _METHODS.values() for o in m.options}
-    keywords = {o.keyword: o.flag for m in _METHODS.values() for o in m.options}
-    for opt in method.options:
-        same = flags.get(opt.flag)
-        if same is not None and (same.keyword, same.kind, same.values) != (opt.keyword, opt.kind, opt.values):
-            raise InputError(f"{method.name}: {opt.flag} is declared by another method with another meaning")
-        if keywords.get(opt.keyword, opt.flag) != opt.flag:
-            raise InputError(f"{method.name}: keyword {opt.keyword!r} is set by {keywords[opt.keyword]} elsewhere")
-    _METHODS[method.name] = method
-    return method
+    return _REGISTRY.add(method)
 
 
 def unregister_method(name: str) -> DesignMethod:
@@ -204,9 +204,7 @@ def unregister_method(name: str) -> DesignMethod:
     DesignMethod
         The entry removed.
     """
-    method = design_method(name)
-    del _METHODS[name]
-    return method
+    return _REGISTRY.remove(name)
 
 
 def design_method(name: str) -> DesignMethod:
@@ -221,9 +219,7 @@ def design_method(name: str) -> DesignMethod:
     -------
     DesignMethod
     """
-    if not isinstance(name, str) or name not in _METHODS:
-        raise InputError(f"unknown design method {name!r}; the methods are {', '.join(_METHODS)}")
-    return _METHODS[name]
+    return _REGISTRY.get(name)
 
 
 # ---- the methods of wingrs -------------------------------------------------------------------------------------

@@ -19,11 +19,11 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
+from .._registry import Registry
 from ..errors import InputError
 from .term import MAX_LAG_STATES, AeroLag, as_reference_length, show
 
@@ -86,9 +86,14 @@ class LagForm:
         return tuple(out)
 
 
-_FORMS: dict[str, LagForm] = {}
+def _fits(form: LagForm, forms: Mapping[str, LagForm]) -> None:
+    if not set(form.arrays) <= set(form.fields) or "form" in form.fields:
+        raise InputError(f"lag form {form.name!r}: its arrays must be among its fields, and no field is `form`")
+
+
+_REGISTRY = Registry("lag form", LagForm, _fits)
 #: The registered lag forms, by name (read-only: see :func:`register_lag_form`).
-LAG_FORMS: Mapping[str, LagForm] = MappingProxyType(_FORMS)
+LAG_FORMS: Mapping[str, LagForm] = _REGISTRY.entries
 
 
 def register_lag_form(form: LagForm) -> LagForm:
@@ -104,14 +109,7 @@ def register_lag_form(form: LagForm) -> LagForm:
     LagForm
         ``form``.
     """
-    if not isinstance(form, LagForm):
-        raise InputError(f"`form` must be a LagForm; got {type(form).__name__}")
-    if form.name in _FORMS:
-        raise InputError(f"a lag form named {form.name!r} is registered already")
-    if not set(form.arrays) <= set(form.fields) or "form" in form.fields:
-        raise InputError(f"lag form {form.name!r}: its arrays must be among its fields, and no field is `form`")
-    _FORMS[form.name] = form
-    return form
+    return _REGISTRY.add(form)
 
 
 def unregister_lag_form(name: str) -> LagForm:
@@ -127,9 +125,7 @@ def unregister_lag_form(name: str) -> LagForm:
     LagForm
         The form removed.
     """
-    form = lag_form(name, "form")
-    del _FORMS[name]
-    return form
+    return _REGISTRY.remove(name)
 
 
 def lag_form(name: Any, where: str = "form") -> LagForm:
@@ -146,21 +142,19 @@ def lag_form(name: Any, where: str = "form") -> LagForm:
     -------
     LagForm
     """
-    if not isinstance(name, str) or name not in _FORMS:
-        raise InputError(f"`{where}` must be a lag form, one of {list(_FORMS)}; got {show(name)}")
-    return _FORMS[name]
+    return _REGISTRY.get(name, where)
 
 
 def array_fields() -> tuple[str, ...]:
     """Every field that some registered form holds as an array (the ``.npz`` member names ``lag<j>_<field>``)."""
-    return tuple(dict.fromkeys(f for form in _FORMS.values() for f in form.arrays))
+    return tuple(dict.fromkeys(f for form in LAG_FORMS.values() for f in form.arrays))
 
 
 def _inferred(fields: Mapping[str, Any], name: str) -> LagForm:
     """The form of a table without ``form``: ``roger`` with ``D``, ``factored`` with ``E`` or ``F``."""
     if "D" in fields and ({"E", "F"} & set(fields)):
         raise InputError(f"`{name}` gives D and E/F; give either D or both E and F")
-    return _FORMS["factored" if {"E", "F"} & set(fields) else "roger"]
+    return LAG_FORMS["factored" if {"E", "F"} & set(fields) else "roger"]
 
 
 def terms_of(item: Any, j: int, m: int) -> tuple[AeroLag, ...]:
@@ -187,8 +181,8 @@ def terms_of(item: Any, j: int, m: int) -> tuple[AeroLag, ...]:
     if isinstance(item, (str, bytes)) or not isinstance(item, Sequence) or len(item) not in (2, 3):
         raise InputError(f"`{name}` must be (D, beta) or (E, F, beta); got {show(item)}")
     if len(item) == 2:
-        return _FORMS["roger"].terms({"D": item[0], "beta": item[1]}, name, m)
-    return _FORMS["factored"].terms({"E": item[0], "F": item[1], "beta": item[2]}, name, m)
+        return LAG_FORMS["roger"].terms({"D": item[0], "beta": item[1]}, name, m)
+    return LAG_FORMS["factored"].terms({"E": item[0], "F": item[1], "beta": item[2]}, name, m)
 
 
 def as_lags(lags: Any, m: int, reference_length: Any) -> tuple[tuple[AeroLag, ...], float | None]:

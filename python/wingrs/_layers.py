@@ -55,8 +55,9 @@ LAYERS: tuple[Layer, ...] = (
           "the engine boundary (`_spec`: argument checks and the grid rule; `_drive`: the `EngineSpec`), noise, "
           "results, time responses; step-response metrics"),
     Layer("design", ("design/",),
-          "`least_effort/` (effort index, minimisation, root locus, gains, the design), `notch.py`, `circuit.py`, "
-          "`nyquist/`, `lqg.py`, `stability.py`"),
+          "`contract.py` (`Design`, what every method returns), `registry.py` (one entry per method: the CLI, "
+          "sweeps and reports read it), `least_effort/` (effort index, minimisation, root locus, gains, the "
+          "design), `notch.py`, `circuit.py`, `nyquist/`, `lqg.py`, `static.py`, `stability.py`"),
     Layer("analysis and sweeps", ("analysis/", "sweep/"),
           "closed-loop flutter of a design, fixed or gain scheduled, and its poles; the closed-loop state matrix "
           "against speed; modes and their visibility; disk margins; Monte Carlo sweeps (cells, chunks, exact sums, "
@@ -75,9 +76,19 @@ LAYERS: tuple[Layer, ...] = (
           "subcommand"),
 )
 
-#: Units not built yet -> (the layer they belong to, what they will own). Once one is built it moves into
-#: its layer's units (a test says so).
-PLANNED: dict[str, tuple[str, str]] = {}
+#: Units not built yet -> (the layer they belong to, what they will own): the table shows them as planned,
+#: and docs/architecture.md says what goes where. Once one is built it moves into its layer's units (a test
+#: says so).
+PLANNED: dict[str, tuple[str, str]] = {
+    "units": ("foundation", "a unit system a model states once; every label and default derives from it"),
+    "surfaces": ("model", "control-surface inputs of the model, `WingModel(control_surfaces=...)` and "
+                          "`[[control_surfaces]]`: a deflection d enters `M(s, v) q = f + E(s, v) d`"),
+    "modal/": ("aerodynamics", "modal models: generalised mass, damping and stiffness with tabulated forces "
+                               "Q(ik, Mach), their readers (npz, CSV, TOML, NASTRAN OP4), interpolation, the RFA "
+                               "fit to a `WingModel`"),
+    "loop/": ("closed loops", "loop elements (saturation, rate limit, dead zone, quantiser; actuators, sensors, "
+                              "sampled controllers, delays) and the loop value the engine runs"),
+}
 
 #: Layers inside a unit, lowest first: unit -> its parts (the next name of a module's path) per sub-layer.
 #: A part imports only parts of its own sub-layer or below (the unit's ``__init__`` may import any).
@@ -133,7 +144,7 @@ def markdown_table() -> str:
     """
     rows = ["| layer | name | Python (`python/wingrs/`) | owns |", "|---|---|---|---|"]
     for i, layer in enumerate(LAYERS):
-        planned = [f"{_file(u)} (planned: {what})" for u, (name, what) in PLANNED.items() if name == layer.name]
+        planned = [f"{_file(u)} (planned)" for u, (name, _) in PLANNED.items() if name == layer.name]
         units = ", ".join([_file(u) for u in layer.units] + planned)
         rows.append(f"| {i} | {layer.name} | {units} | {layer.owns} |")
     return "\n".join(rows)

@@ -91,3 +91,10 @@ def test_static_gains_pickle_and_compare_by_value():
 
     st = DESIGNS["static"]
     assert pickle.loads(pickle.dumps(st)) == st and isinstance(st, StaticGains)
+
+
+def test_a_report_refuses_what_is_no_design(tmp_path):
+    from wingrs.report import StudySettings, model_report
+
+    with pytest.raises(wingrs.InputError, match="design 'x' in `designs` must be a wingrs.design.Design"):
+        model_report(WING, tmp_path / "r", {"x": LooksLikeADesign()}, StudySettings(runs=2))

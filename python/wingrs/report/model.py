@@ -37,7 +37,7 @@ def model_report(model: WingModel, out_dir: str | Path, designs: Mapping[str, An
     out_dir : str or Path
         Output directory (created).
     designs : mapping
-        Label -> design with ``closed_loop(v, reduced=, disturbance=)``.
+        Label -> :class:`~wingrs.design.Design`.
     settings : StudySettings
         Speeds, runs, seed, units.
     fmt : {"html", "md"}, optional

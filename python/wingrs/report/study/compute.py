@@ -22,7 +22,7 @@ import numpy as np
 from ...analysis import DiskMargin, closed_loop_flutter, closed_loop_poles, disk_margins, state_matrices
 from ...closedloop import ClosedLoop
 from ...design import Design
-from ...errors import DesignError
+from ...errors import DesignError, InputError
 from ...metrics import StepEffort, step_effort
 from ...model import PoleSweep, StabilityBoundary, WingModel
 from ...simulate import TimeResponse
@@ -304,7 +304,7 @@ def study_model(model: WingModel, designs: Mapping[str, Any], settings: StudySet
     model : WingModel
         The wing.
     designs : mapping
-        Label -> design (an object with ``closed_loop(v, reduced=, disturbance=)``).
+        Label -> :class:`~wingrs.design.Design`.
     settings : StudySettings
         The choices.
 
@@ -313,6 +313,9 @@ def study_model(model: WingModel, designs: Mapping[str, Any], settings: StudySet
     ModelStudy
     """
     s = settings
+    for label, d in designs.items():
+        if not isinstance(d, Design):
+            raise InputError(f"design {label!r} in `designs` must be a wingrs.design.Design; got {type(d).__name__}")
     flutter = model.flutter_speed(v_max=s.v_max)
     divergence = model.divergence_speed(v_max=s.v_max)
     sweep = model.pole_sweep(np.linspace(0.0, s.v_max, s.vg_points))

@@ -190,7 +190,7 @@ def study_unsteady(model: WingModel, designs: Mapping[str, Any], settings: Study
     model : WingModel
         The wing.
     designs : mapping
-        Label -> design (``closed_loop(v, reduced=, disturbance="force")``).
+        Label -> :class:`~wingrs.design.Design` (closed with force disturbances).
     settings : StudySettings
         The study's speeds (``v_max``), plant choice and units.
     frequency_model : FrequencyModel, optional

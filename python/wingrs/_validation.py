@@ -1,7 +1,9 @@
 """Argument checking shared by the public functions.
 
 Every check raises :class:`wingrs.errors.InputError` (a ``ValueError``) that
-names the argument and says what would be valid.
+names the argument and says what would be valid; :func:`nested_matrix` and
+:func:`nested_array` check values as read from a file before any array is built,
+and :func:`show` shortens a value for a message.
 """
 
 from __future__ import annotations
@@ -32,6 +34,9 @@ __all__ = [
     "MAX_DOF",
     "memory_limit",
     "check_memory",
+    "nested_matrix",
+    "nested_array",
+    "show",
 ]
 
 #: Largest number of degrees of freedom m of a wing model. The determinant and adjugate of
@@ -252,3 +257,79 @@ def check_memory(nbytes: float, what: str) -> None:
             f"{what} needs {nbytes / 2**20:.1f} MiB, above the limit of {limit / 2**20:.1f} MiB; "
             "ask for fewer points, or raise the limit with the environment variable WINGRS_MAX_MEMORY (bytes)"
         )
+
+
+def nested_array(value: Any, field: str, limit: int) -> Any:
+    """An array written in a file: a matrix (checked by :func:`nested_matrix`) or a list of at most ``limit``
+    numbers, checked before any array is built.
+
+    Parameters
+    ----------
+    value : object
+        As read.
+    field : str
+        Its name in messages.
+    limit : int
+        The most entries of a list.
+    """
+    if isinstance(value, (list, tuple)) and value and not any(isinstance(x, (list, tuple)) for x in value):
+        if len(value) > limit:
+            raise InputError(f"`{field}` has {len(value)} entries; at most {limit} are supported")
+        for i, x in enumerate(value):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise InputError(f"`{field}[{i}]` must be a number; got {show(x)}")
+        return value
+    return nested_matrix(value, field)
+
+
+def nested_matrix(value: Any, field: str) -> Any:
+    """A matrix written in a file as nested lists (or a number, or an array), its shape checked before any
+    array is built.
+
+    Parameters
+    ----------
+    value : object
+        As read.
+    field : str
+        Its name in messages.
+    """
+    if isinstance(value, np.ndarray):
+        if value.dtype == object:
+            raise InputError(f"`{field}` must be numeric; got an object array")
+        if value.ndim == 2 and max(value.shape) > MAX_DOF:
+            raise InputError(f"`{field}` is {value.shape[0]} x {value.shape[1]}; at most {MAX_DOF} degrees "
+                             "of freedom are supported")
+        return value
+    if not isinstance(value, (list, tuple)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError(f"`{field}` must be an m x m matrix (a list of rows) or 0; got {show(value)}")
+        return value
+    if len(value) > MAX_DOF:
+        raise InputError(f"`{field}` has {len(value)} rows; at most {MAX_DOF} degrees of freedom are supported")
+    for i, row in enumerate(value):
+        if not isinstance(row, (list, tuple)):
+            raise InputError(f"`{field}[{i}]` must be a row (a list of numbers); got {show(row)}")
+        if len(row) > MAX_DOF:
+            raise InputError(f"`{field}[{i}]` has {len(row)} entries; at most {MAX_DOF} degrees of freedom "
+                             "are supported")
+        for j, x in enumerate(row):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise InputError(f"`{field}[{i}][{j}]` must be a number; got {show(x)}")
+            if isinstance(x, int) and abs(x) > 2**53:
+                raise InputError(f"`{field}[{i}][{j}]` = {x} is too large to be a float exactly")
+    widths = {len(row) for row in value}
+    if len(widths) > 1:
+        raise InputError(f"`{field}` has rows of different lengths {sorted(widths)}")
+    return value
+
+
+def show(x: Any) -> str:
+    """A value, shortened for a message.
+
+    Parameters
+    ----------
+    x : object
+        The value.
+    """
+    text = repr(x)
+    return text if len(text) <= 60 else text[:57] + "..."

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ._validation import MAX_DOF, as_positive, as_real_array
+from ._validation import MAX_DOF, as_positive, as_real_array, show
 from .errors import InputError
 
 __all__ = ["GustInput", "as_gust", "gust_to_dict", "GUST_FORMS", "GUST_FIELDS", "MAX_GUST_SPEEDS"]
@@ -42,11 +42,6 @@ _REQUIRED = ("force", "sigma_w", "L_w")
 MAX_GUST_SPEEDS = 64
 
 
-def _show(x: Any) -> str:
-    text = repr(x)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
 def _list_of_numbers(x: Any, name: str, limit: int) -> np.ndarray:
     """A finite 1-D float array from a list (entries checked one by one: no bool, no text) or an array."""
     if isinstance(x, (list, tuple)):
@@ -54,9 +49,9 @@ def _list_of_numbers(x: Any, name: str, limit: int) -> np.ndarray:
             raise InputError(f"`{name}` has {len(x)} entries; at most {limit} are allowed")
         for i, item in enumerate(x):
             if isinstance(item, bool) or not isinstance(item, numbers.Real):
-                raise InputError(f"`{name}[{i}]` must be a number; got {_show(item)}")
+                raise InputError(f"`{name}[{i}]` must be a number; got {show(item)}")
     elif not isinstance(x, np.ndarray) or x.dtype.kind == "b":
-        raise InputError(f"`{name}` must be a list of numbers; got {_show(x)}")
+        raise InputError(f"`{name}` must be a list of numbers; got {show(x)}")
     elif x.size > limit:
         raise InputError(f"`{name}` has {x.size} entries; at most {limit} are allowed")
     arr = as_real_array(x, name, ndim=1)
@@ -68,7 +63,7 @@ def _number(x: Any, name: str, allow_zero: bool) -> float:
     if isinstance(x, np.ndarray) and x.ndim == 0 and x.dtype.kind in "fiu":
         x = x.item()
     if isinstance(x, bool) or not isinstance(x, numbers.Real):
-        raise InputError(f"`{name}` must be a number {'>= 0' if allow_zero else '> 0'}; got {_show(x)}")
+        raise InputError(f"`{name}` must be a number {'>= 0' if allow_zero else '> 0'}; got {show(x)}")
     return as_positive(float(x), name, allow_zero=allow_zero)
 
 
@@ -146,12 +141,12 @@ def _checked(fields: Mapping[str, Any], prefix: str) -> dict[str, Any]:
         k = fields["kussner"]
         if not isinstance(k, (bool, np.bool_)):
             raise InputError(f"`{prefix}kussner` must be true or false (Kussner's build-up or quasi-steady); "
-                             f"got {_show(k)}")
+                             f"got {show(k)}")
         out["kussner"] = bool(k)
     if "form" in fields:
         f = fields["form"]
         if not isinstance(f, str) or f not in GUST_FORMS:
-            raise InputError(f"`{prefix}form` must be one of {list(GUST_FORMS)}; got {_show(f)}")
+            raise InputError(f"`{prefix}form` must be one of {list(GUST_FORMS)}; got {show(f)}")
         out["form"] = f
     if fields.get("speeds") is not None:
         vs = _list_of_numbers(fields["speeds"], f"{prefix}speeds", MAX_GUST_SPEEDS)
@@ -190,7 +185,7 @@ def as_gust(gust: Any, m: int, reference_length: float | None) -> GustInput | No
                 raise InputError(f"missing field `gust.{key}` (a gust input needs {list(_REQUIRED)})")
         gust = GustInput(**_checked(gust, "gust."))
     elif not isinstance(gust, GustInput):
-        raise InputError(f"`gust` must be a wingrs.GustInput or a table of its fields; got {_show(gust)}")
+        raise InputError(f"`gust` must be a wingrs.GustInput or a table of its fields; got {show(gust)}")
     if gust.size != m:
         raise InputError(f"`gust.force` must have m = {m} entries (one per force input); got {gust.size}")
     if gust.kussner and reference_length is None:

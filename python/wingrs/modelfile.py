@@ -74,10 +74,10 @@ from typing import Any
 
 import numpy as np
 
-from ._validation import MAX_DOF, as_square_or_zero
+from ._validation import MAX_DOF, as_square_or_zero, nested_array, nested_matrix, show
 from .errors import InputError
 from .lags import MAX_LAG_STATES, array_fields
-from .modeltoml import toml_float, toml_matrix, toml_str
+from .modeltoml import toml_float, toml_matrix, toml_str, toml_value
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -135,55 +135,6 @@ def located(exc: InputError, source: str, given: Mapping[str, str] | None = None
     return type(exc)(f"{source}: {msg}")
 
 
-def _nested_array(value: Any, field: str) -> Any:
-    """An array field of a lag table: a matrix (checked by :func:`_nested_matrix`) or a list of numbers."""
-    if isinstance(value, (list, tuple)) and value and not any(isinstance(x, (list, tuple)) for x in value):
-        if len(value) > MAX_LAG_STATES:
-            raise InputError(f"`{field}` has {len(value)} entries; at most {MAX_LAG_STATES} are supported")
-        for i, x in enumerate(value):
-            if isinstance(x, bool) or not isinstance(x, (int, float)):
-                raise InputError(f"`{field}[{i}]` must be a number; got {_show(x)}")
-        return value
-    return _nested_matrix(value, field)
-
-
-def _nested_matrix(value: Any, field: str) -> Any:
-    """Check the shape of a matrix written as nested lists before any array is built."""
-    if isinstance(value, np.ndarray):
-        if value.dtype == object:
-            raise InputError(f"`{field}` must be numeric; got an object array")
-        if value.ndim == 2 and max(value.shape) > MAX_DOF:
-            raise InputError(f"`{field}` is {value.shape[0]} x {value.shape[1]}; at most {MAX_DOF} degrees "
-                             "of freedom are supported")
-        return value
-    if not isinstance(value, (list, tuple)):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"`{field}` must be an m x m matrix (a list of rows) or 0; got {_show(value)}")
-        return value
-    if len(value) > MAX_DOF:
-        raise InputError(f"`{field}` has {len(value)} rows; at most {MAX_DOF} degrees of freedom are supported")
-    for i, row in enumerate(value):
-        if not isinstance(row, (list, tuple)):
-            raise InputError(f"`{field}[{i}]` must be a row (a list of numbers); got {_show(row)}")
-        if len(row) > MAX_DOF:
-            raise InputError(f"`{field}[{i}]` has {len(row)} entries; at most {MAX_DOF} degrees of freedom "
-                             "are supported")
-        for j, x in enumerate(row):
-            if isinstance(x, bool) or not isinstance(x, (int, float)):
-                raise InputError(f"`{field}[{i}][{j}]` must be a number; got {_show(x)}")
-            if isinstance(x, int) and abs(x) > 2**53:
-                raise InputError(f"`{field}[{i}][{j}]` = {x} is too large to be a float exactly")
-    widths = {len(row) for row in value}
-    if len(widths) > 1:
-        raise InputError(f"`{field}` has rows of different lengths {sorted(widths)}")
-    return value
-
-
-def _show(x: Any) -> str:
-    text = repr(x)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
 def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, str]]:
     """Check the structure of a model dict; return the ``WingModel`` keyword arguments.
 
@@ -211,7 +162,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
     if "version" in data:
         ver = data["version"]
         if isinstance(ver, bool) or not isinstance(ver, int) or ver < 1:
-            raise InputError(f"`{prefix}version` must be a positive integer; got {_show(ver)}")
+            raise InputError(f"`{prefix}version` must be a positive integer; got {show(ver)}")
         if ver > FORMAT_VERSION:
             raise InputError(f"`{prefix}version` = {ver} is newer than this wingrs reads ({FORMAT_VERSION}); "
                              "upgrade wingrs")
@@ -219,7 +170,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
         raise InputError(f"missing field `{prefix}matrices` (the table of A0, A1, A2, B, C)")
     mats = data["matrices"]
     if not isinstance(mats, Mapping):
-        raise InputError(f"`{prefix}matrices` must be a table of A0, A1, A2, B, C; got {_show(mats)}")
+        raise InputError(f"`{prefix}matrices` must be a table of A0, A1, A2, B, C; got {show(mats)}")
     given: dict[str, str] = {}
     raw: dict[str, Any] = {}
     for key, value in mats.items():
@@ -230,7 +181,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
         if canon in given:
             raise InputError(f"`{prefix}matrices.{key}` and `{prefix}matrices.{given[canon]}` both give {canon}")
         given[canon] = key
-        raw[canon] = _nested_matrix(value, f"{prefix}matrices.{key}")
+        raw[canon] = nested_matrix(value, f"{prefix}matrices.{key}")
     for canon in _REQUIRED:
         if canon not in raw:
             alias = next(a for a, c in ALIASES.items() if c == canon)
@@ -240,7 +191,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
     a0_name = f"{prefix}matrices.{given['A0']}"
     a0 = raw["A0"]
     if np.ndim(a0) != 2:
-        raise InputError(f"`{a0_name}` must be an m x m matrix (a list of rows); got {_show(a0)}")
+        raise InputError(f"`{a0_name}` must be an m x m matrix (a list of rows); got {show(a0)}")
     m = len(a0)
     for canon in MATRIX_FIELDS:
         if canon in raw:
@@ -253,7 +204,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
     if "gust" in data:  # checked field by field by wingrs.gustinput.as_gust
         if not isinstance(data["gust"], Mapping):
             raise InputError(f"`{prefix}gust` must be a table ([gust] in TOML) with force, sigma_w and L_w; "
-                             f"got {_show(data['gust'])}")
+                             f"got {show(data['gust'])}")
         kwargs["gust"] = data["gust"]
     return kwargs, given
 
@@ -262,13 +213,13 @@ def _parse_lags(lags: Any, prefix: str) -> list[dict[str, Any]]:
     """The ``lags`` list with each matrix's nesting checked (values are checked by the model)."""
     if not isinstance(lags, (list, tuple)):
         raise InputError(f"`{prefix}lags` must be a list of tables ([[lags]] in TOML) with beta and D; "
-                         f"got {_show(lags)}")
+                         f"got {show(lags)}")
     out = []
     for j, item in enumerate(lags):
         if not isinstance(item, Mapping):
-            raise InputError(f"`{prefix}lags[{j}]` must be a table with beta and D (or E and F); got {_show(item)}")
+            raise InputError(f"`{prefix}lags[{j}]` must be a table with beta and D (or E and F); got {show(item)}")
         arrays = array_fields()
-        out.append({k: (_nested_array(v, f"{prefix}lags[{j}].{k}") if k in arrays else v)
+        out.append({k: (nested_array(v, f"{prefix}lags[{j}].{k}", MAX_LAG_STATES) if k in arrays else v)
                     for k, v in item.items()})
     return out
 
@@ -495,21 +446,10 @@ def to_toml(data: Mapping[str, Any], header: str = "") -> str:
             lines.append(f"{key} = {toml_matrix(data['matrices'][key])}")
     for lag in data.get("lags") or ():
         lines += ["", "# aerodynamic lag term v^2 D s / (s + beta v / b), D = E F when factored", "[[lags]]"]
-        lines += [f"{k} = {_toml_value(v)}" for k, v in lag.items()]
+        lines += [f"{k} = {toml_value(v)}" for k, v in lag.items()]
     if data.get("gust") is not None:
         lines += _toml_gust(data["gust"])
     return "\n".join(lines) + "\n"
-
-
-def _toml_value(v: Any) -> str:
-    """A lag table's value as TOML: a string, a number, a list of numbers or a matrix."""
-    if isinstance(v, str):
-        return toml_str(v)
-    if np.ndim(v) == 0:
-        return toml_float(v)
-    if np.ndim(v) == 1:
-        return "[" + ", ".join(toml_float(x) for x in np.asarray(v, dtype=float)) + "]"
-    return toml_matrix(v, zero=False)
 
 
 def _toml_gust(gust: Mapping[str, Any]) -> list[str]:

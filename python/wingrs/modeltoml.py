@@ -2,19 +2,20 @@
 
 Holds: :func:`toml_str` (a basic string with every control character escaped), :func:`toml_float`
 (``repr``: the shortest text that reads back to the same float; non-finite values refused) and
-:func:`toml_matrix` (a list of rows, or ``0`` for an all-zero matrix), used by
-:func:`wingrs.modelfile.to_toml`.
+:func:`toml_matrix` (a list of rows, or ``0`` for an all-zero matrix) and :func:`toml_value` (any of
+them, or a list of numbers), used by :func:`wingrs.modelfile.to_toml`.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from .errors import InputError
 
-__all__ = ["toml_str", "toml_float", "toml_matrix"]
+__all__ = ["toml_str", "toml_float", "toml_matrix", "toml_value"]
 
 
 def toml_str(s: str) -> str:
@@ -55,3 +56,20 @@ def toml_matrix(a: np.ndarray, zero: bool = True) -> str:
     if len(rows) == 1:
         return "[" + rows[0] + "]"
     return "[\n    " + ",\n    ".join(rows) + ",\n]"
+
+
+def toml_value(v: Any) -> str:
+    """A value as TOML: a string, a number, a list of numbers or a matrix (not abbreviated to 0).
+
+    Parameters
+    ----------
+    v : str, float or array_like
+        The value.
+    """
+    if isinstance(v, str):
+        return toml_str(v)
+    if np.ndim(v) == 0:
+        return toml_float(v)
+    if np.ndim(v) == 1:
+        return "[" + ", ".join(toml_float(x) for x in np.asarray(v, dtype=float)) + "]"
+    return toml_matrix(v, zero=False)

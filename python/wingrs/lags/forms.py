@@ -24,8 +24,9 @@ from typing import Any
 import numpy as np
 
 from .._registry import Registry
+from .._validation import show
 from ..errors import InputError
-from .term import MAX_LAG_STATES, AeroLag, as_reference_length, show
+from .term import MAX_LAG_STATES, AeroLag, as_reference_length
 
 __all__ = ["LagForm", "LAG_FORMS", "register_lag_form", "lag_form", "terms_of", "as_lags", "array_fields"]
 

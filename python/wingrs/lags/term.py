@@ -30,11 +30,10 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_matrix, as_positive
+from .._validation import as_matrix, as_positive, show
 from ..errors import InputError
 
-__all__ = ["AeroLag", "full_term", "factored_term", "as_beta", "as_reference_length", "lag_to_dict", "MAX_LAG_STATES",
-           "show"]
+__all__ = ["AeroLag", "full_term", "factored_term", "as_beta", "as_reference_length", "lag_to_dict", "MAX_LAG_STATES"]
 
 #: Largest total number of lag states of one model.
 MAX_LAG_STATES = 64
@@ -223,15 +222,3 @@ def lag_to_dict(lag: AeroLag, plain: bool = False) -> dict[str, Any]:
     if lag.full:
         return {"beta": lag.beta, "D": conv(lag.E)}
     return {"beta": lag.beta, "E": conv(lag.E), "F": conv(lag.F)}
-
-
-def show(x: Any) -> str:
-    """A value, shortened for a message.
-
-    Parameters
-    ----------
-    x : object
-        The value.
-    """
-    text = repr(x)
-    return text if len(text) <= 60 else text[:57] + "..."

@@ -58,9 +58,12 @@ def errata_markdown() -> str:
 API_MODULES = [
     ("wingrs", "Models, linear systems, closed loops, the engine and its results, sweeps, errors."),
     ("wingrs.models", "Standard models with published answers: typical sections, the NLEVP wing."),
+    ("wingrs.lags", "Aerodynamic lag terms of a wing model and the registry of the forms they are stated in."),
     ("wingrs.aero", "Unsteady aerodynamics (Theodorsen, rational-function fits, p-k and k methods) and gusts."),
-    ("wingrs.design", "Least effort, the notch compensator and its circuit, the Nyquist array, LQG."),
-    ("wingrs.analysis", "Closed-loop flutter (fixed and scheduled), modes, disk margins, state matrices against speed."),
+    ("wingrs.design", "The design contract; least effort, the notch compensator and its circuit, the Nyquist array, "
+                      "LQG, static gains."),
+    ("wingrs.design.registry", "The registry of design methods the command line, sweeps and reports read."),
+    ("wingrs.analysis", "Closed-loop flutter (fixed and scheduled), modes, disk margins, state matrices vs speed."),
     ("wingrs.sweep", "Monte Carlo sweeps of designs x speeds on local cores or Dask."),
     ("wingrs.report", "The thesis reproduction and the report for any model."),
     ("wingrs.thesis", "The thesis as one case: its wing, printed numbers, errata and designs."),

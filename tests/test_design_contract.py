@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import wingrs
-from wingrs.cli.design import plain
+from wingrs._plain import plain
 from wingrs.design import Design, DesignStability, StaticGains, static_gains
 from wingrs.design.lqg import lqg_design
 

@@ -52,3 +52,23 @@ def test_a_loop_unstable_at_the_design_speed_is_never_reported_as_flutter_free()
                           "the closed loop is already unstable at v = 0 (largest real part 0.3368)")
     text = boundary_text(b, "m/s")
     assert "unstable already" in text and "none below" not in text
+
+
+@pytest.mark.filterwarnings("ignore::wingrs.DesignWarning")
+def test_a_design_unstable_at_its_design_speed_has_no_suppression(tmp_path):
+    """Hodges & Pierce's section with Jones' lags: the report's default LQG loop is unstable at the design speed
+    (an eigenvalue check here), so its suppression is n/a and null in strict JSON, not a DC gain of an unstable loop."""
+    import json
+
+    from wingrs.models import HODGES_PIERCE_EXAMPLE, typical_section
+
+    model = typical_section(aero="theodorsen-jones", **HODGES_PIERCE_EXAMPLE)
+    settings = default_settings(model, runs=4)
+    designs, _ = default_designs(model, settings.v_design)
+    lqg = designs["LQG"].closed_loop(settings.v_design)
+    assert np.linalg.eigvals(lqg.system.A).real.max() > 0
+    rep = model_report(model, tmp_path / "r", designs, settings, fmt="md", timestamp=False)
+    assert np.all(np.isnan(rep.study.designs["LQG"].suppression))
+    summary = json.loads((tmp_path / "r" / "report.json").read_text(),
+                         parse_constant=lambda c: pytest.fail(f"report.json holds {c}"))
+    assert summary["designs"]["LQG"]["suppression"] == [None, None]

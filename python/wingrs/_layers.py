@@ -31,11 +31,11 @@ class Layer:
 #: The layers, lowest first (a layer's number is its index).
 LAYERS: tuple[Layer, ...] = (
     Layer("foundation", ("_core", "errors", "_validation", "_equality", "_warnings", "_progress", "_blas", "plotting",
-                         "_layers", "_registry"),
+                         "_layers", "_registry", "_plain"),
           "the compiled extension; exception classes; argument checks (one validation site per argument); value "
           "equality; warnings pointed at the caller; the progress rule (a bar on a terminal, else one log line per "
           "stage); BLAS on one thread for work on small matrices; shared plotting helpers; this table; the "
-          "registry each extension point keeps its entries in"),
+          "registry each extension point keeps its entries in; plain data for strict JSON"),
     Layer("linear systems", ("poly", "lti"),
           "polynomial matrices; `TransferMatrix`, `StateSpace` (to python-control and scipy)"),
     Layer("model", ("model", "modelforms", "modelmeta", "modelfile", "modeltoml", "gustinput", "lags/", "stability",

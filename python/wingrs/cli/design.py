@@ -10,6 +10,7 @@ import json
 import sys
 from typing import Any
 
+from .._plain import plain
 from ._args import add_design_arguments, add_model_arguments, build_designs, check_output, load_model, positive_float
 from ._common import EXIT_OK
 
@@ -27,23 +28,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--out", default=None, help="also write the design as JSON to this .json file")
     p.set_defaults(func=run)
-
-
-def plain(obj: Any) -> Any:
-    """``obj`` with non-finite floats as None (strict JSON) and numpy scalars as Python numbers."""
-    import math
-
-    import numpy as np
-
-    if isinstance(obj, dict):
-        return {k: plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [plain(v) for v in obj]
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def design_report(design: Any, method: str, model: Any, flutter: Any) -> dict[str, Any]:

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from ..._plain import plain
 from ..._validation import as_int
 from ...errors import InputError
 from ...thesis.checks import Verdict
@@ -157,7 +158,8 @@ def write(doc: Document, out: Path, fmt: str, summary: dict[str, Any],
         else to_markdown(doc)
     report = out / ("report.html" if fmt == "html" else "report.md")
     report.write_text(text, encoding="utf-8")
-    (out / "report.json").write_text(json.dumps(summary, indent=1, default=float) + "\n", encoding="utf-8")
+    (out / "report.json").write_text(json.dumps(plain(summary), indent=1, default=float, allow_nan=False) + "\n",
+                                     encoding="utf-8")
     return report, paths
 
 

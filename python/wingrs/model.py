@@ -10,8 +10,6 @@ leading block of the inverse of the lag pencil with lags (both exact polynomial 
 
 Holds: :class:`WingModel` (matrices, the names and units that describe them, its
 evaluations and stability scans, pickling and file I/O through ``modelfile``).
-May import: ``_core``, ``_validation``, ``errors``, ``poly``, ``lti``, ``stability``, ``modelfile``,
-``modelmeta``, ``lags``, ``modelforms``, ``gustinput``.
 """
 
 from __future__ import annotations
@@ -29,11 +27,11 @@ from .gustinput import GustInput, as_gust, gust_to_dict
 from .lags import AeroLag, as_lags, lag_to_dict
 from .modelforms import ModelForms
 from .modelmeta import describe
-from .stability import OpenLoopAnalysis, PoleSweep, StabilityBoundary, StabilityScans
+from .stability import ModelScans, OpenLoopAnalysis, PoleSweep, StabilityBoundary
 
 __all__ = ["WingModel", "StabilityBoundary", "PoleSweep", "OpenLoopAnalysis"]
 
-class WingModel(ModelForms, StabilityScans):
+class WingModel(ModelForms, ModelScans):
     """An m-degree-of-freedom wing model ``M(s, v) q = f + delta``.
 
     Its evaluations (:meth:`determinant`, :meth:`numerator`, :meth:`transfer_matrix`,

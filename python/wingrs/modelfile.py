@@ -6,8 +6,6 @@ share. Model files are data, never code: TOML is parsed by ``tomllib`` (``tomli`
 Python 3.11), ``.npz`` archives are opened member by member with ``allow_pickle=False``
 after their declared sizes are checked, and nothing read is ever evaluated.
 
-May import: ``errors``, ``_validation``. (``model`` imports this module, not the reverse.)
-
 The schema (TOML shown; the dict and the ``.npz`` metadata use the same names)::
 
     version = 1                      # optional; the format version
@@ -41,8 +39,11 @@ per term::
     beta = 0.0455                    # > 0
     D = [[...], [...]]               # m x m; or E = (m x r) and F = (r x m) with D = E F
 
-In an ``.npz`` archive the lag matrices are the members ``lag<j>_D`` (or ``lag<j>_E`` and
-``lag<j>_F``) and ``meta`` holds ``reference_length`` and ``lags = [{"beta": ...}, ...]``.
+A table may name its form (``form = "roger"``, ``"factored"`` or any registered in
+:data:`wingrs.lags.LAG_FORMS`) and give that form's fields; without ``form`` it is ``roger`` (``D``)
+or ``factored`` (``E`` and ``F``). In an ``.npz`` archive the lag arrays are the members ``lag<j>_D``
+(or ``lag<j>_E`` and ``lag<j>_F``, or a form's other array fields) and ``meta`` holds
+``reference_length`` and ``lags = [{"beta": ...}, ...]`` (each table's other fields).
 
 A vertical-gust input (optional; see :mod:`wingrs.gustinput`), the loads
 ``f = v force Psi(s b / v) w_g`` and the turbulence ``wingrs report`` compares them in::
@@ -73,9 +74,10 @@ from typing import Any
 
 import numpy as np
 
-from ._validation import MAX_DOF, as_square_or_zero
+from ._validation import MAX_DOF, as_square_or_zero, nested_array, nested_matrix, show
 from .errors import InputError
-from .modeltoml import toml_float, toml_matrix, toml_str
+from .lags import MAX_LAG_STATES, array_fields
+from .modeltoml import toml_float, toml_matrix, toml_str, toml_value
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -110,7 +112,6 @@ FORMAT_VERSION = 1
 #: Largest model file read (a 16 x 16 model written in full takes about 40 kB).
 MAX_FILE_BYTES = 1 << 20
 _TOP_LEVEL = {"version", "matrices", "reference_length", "lags", "gust", *META_FIELDS}
-_LAG_MATRICES = ("D", "E", "F")
 _GUST_MEMBER = "gust_force"
 
 
@@ -132,43 +133,6 @@ def located(exc: InputError, source: str, given: Mapping[str, str] | None = None
         if written != canon and (f"`{canon}`" in msg or f" {canon}:" in msg or f" {canon} " in msg):
             msg += f" (`matrices.{written}` in the file)"
     return type(exc)(f"{source}: {msg}")
-
-
-def _nested_matrix(value: Any, field: str) -> Any:
-    """Check the shape of a matrix written as nested lists before any array is built."""
-    if isinstance(value, np.ndarray):
-        if value.dtype == object:
-            raise InputError(f"`{field}` must be numeric; got an object array")
-        if value.ndim == 2 and max(value.shape) > MAX_DOF:
-            raise InputError(f"`{field}` is {value.shape[0]} x {value.shape[1]}; at most {MAX_DOF} degrees "
-                             "of freedom are supported")
-        return value
-    if not isinstance(value, (list, tuple)):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"`{field}` must be an m x m matrix (a list of rows) or 0; got {_show(value)}")
-        return value
-    if len(value) > MAX_DOF:
-        raise InputError(f"`{field}` has {len(value)} rows; at most {MAX_DOF} degrees of freedom are supported")
-    for i, row in enumerate(value):
-        if not isinstance(row, (list, tuple)):
-            raise InputError(f"`{field}[{i}]` must be a row (a list of numbers); got {_show(row)}")
-        if len(row) > MAX_DOF:
-            raise InputError(f"`{field}[{i}]` has {len(row)} entries; at most {MAX_DOF} degrees of freedom "
-                             "are supported")
-        for j, x in enumerate(row):
-            if isinstance(x, bool) or not isinstance(x, (int, float)):
-                raise InputError(f"`{field}[{i}][{j}]` must be a number; got {_show(x)}")
-            if isinstance(x, int) and abs(x) > 2**53:
-                raise InputError(f"`{field}[{i}][{j}]` = {x} is too large to be a float exactly")
-    widths = {len(row) for row in value}
-    if len(widths) > 1:
-        raise InputError(f"`{field}` has rows of different lengths {sorted(widths)}")
-    return value
-
-
-def _show(x: Any) -> str:
-    text = repr(x)
-    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, str]]:
@@ -198,7 +162,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
     if "version" in data:
         ver = data["version"]
         if isinstance(ver, bool) or not isinstance(ver, int) or ver < 1:
-            raise InputError(f"`{prefix}version` must be a positive integer; got {_show(ver)}")
+            raise InputError(f"`{prefix}version` must be a positive integer; got {show(ver)}")
         if ver > FORMAT_VERSION:
             raise InputError(f"`{prefix}version` = {ver} is newer than this wingrs reads ({FORMAT_VERSION}); "
                              "upgrade wingrs")
@@ -206,7 +170,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
         raise InputError(f"missing field `{prefix}matrices` (the table of A0, A1, A2, B, C)")
     mats = data["matrices"]
     if not isinstance(mats, Mapping):
-        raise InputError(f"`{prefix}matrices` must be a table of A0, A1, A2, B, C; got {_show(mats)}")
+        raise InputError(f"`{prefix}matrices` must be a table of A0, A1, A2, B, C; got {show(mats)}")
     given: dict[str, str] = {}
     raw: dict[str, Any] = {}
     for key, value in mats.items():
@@ -217,7 +181,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
         if canon in given:
             raise InputError(f"`{prefix}matrices.{key}` and `{prefix}matrices.{given[canon]}` both give {canon}")
         given[canon] = key
-        raw[canon] = _nested_matrix(value, f"{prefix}matrices.{key}")
+        raw[canon] = nested_matrix(value, f"{prefix}matrices.{key}")
     for canon in _REQUIRED:
         if canon not in raw:
             alias = next(a for a, c in ALIASES.items() if c == canon)
@@ -227,7 +191,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
     a0_name = f"{prefix}matrices.{given['A0']}"
     a0 = raw["A0"]
     if np.ndim(a0) != 2:
-        raise InputError(f"`{a0_name}` must be an m x m matrix (a list of rows); got {_show(a0)}")
+        raise InputError(f"`{a0_name}` must be an m x m matrix (a list of rows); got {show(a0)}")
     m = len(a0)
     for canon in MATRIX_FIELDS:
         if canon in raw:
@@ -240,7 +204,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
     if "gust" in data:  # checked field by field by wingrs.gustinput.as_gust
         if not isinstance(data["gust"], Mapping):
             raise InputError(f"`{prefix}gust` must be a table ([gust] in TOML) with force, sigma_w and L_w; "
-                             f"got {_show(data['gust'])}")
+                             f"got {show(data['gust'])}")
         kwargs["gust"] = data["gust"]
     return kwargs, given
 
@@ -249,12 +213,13 @@ def _parse_lags(lags: Any, prefix: str) -> list[dict[str, Any]]:
     """The ``lags`` list with each matrix's nesting checked (values are checked by the model)."""
     if not isinstance(lags, (list, tuple)):
         raise InputError(f"`{prefix}lags` must be a list of tables ([[lags]] in TOML) with beta and D; "
-                         f"got {_show(lags)}")
+                         f"got {show(lags)}")
     out = []
     for j, item in enumerate(lags):
         if not isinstance(item, Mapping):
-            raise InputError(f"`{prefix}lags[{j}]` must be a table with beta and D (or E and F); got {_show(item)}")
-        out.append({k: (_nested_matrix(v, f"{prefix}lags[{j}].{k}") if k in _LAG_MATRICES else v)
+            raise InputError(f"`{prefix}lags[{j}]` must be a table with beta and D (or E and F); got {show(item)}")
+        arrays = array_fields()
+        out.append({k: (nested_array(v, f"{prefix}lags[{j}].{k}", MAX_LAG_STATES) if k in arrays else v)
                     for k, v in item.items()})
     return out
 
@@ -379,7 +344,7 @@ def _npz_to_dict(arrays: dict[str, np.ndarray]) -> dict[str, Any]:
 def _lag_member(key: str) -> tuple[int, str] | None:
     """``(j, "D")`` for the member name ``lag<j>_D`` (likewise E, F), else None."""
     head, _, kind = key.partition("_")
-    if not head.startswith("lag") or kind not in _LAG_MATRICES or not head[3:].isdigit() or len(head) > 8:
+    if not head.startswith("lag") or kind not in array_fields() or not head[3:].isdigit() or len(head) > 8:
         return None
     return int(head[3:]), kind
 
@@ -430,10 +395,9 @@ def write(path: str | os.PathLike[str], data: Mapping[str, Any], *, header: str 
             if data.get("reference_length") is not None:
                 meta["reference_length"] = data["reference_length"]
             if data.get("lags"):
-                meta["lags"] = [{"beta": lag["beta"]} for lag in data["lags"]]
+                meta["lags"] = [{k: v for k, v in lag.items() if np.ndim(v) == 0} for lag in data["lags"]]
                 for j, lag in enumerate(data["lags"]):
-                    members.update({f"lag{j}_{k}": np.asarray(lag[k], dtype=float)
-                                    for k in _LAG_MATRICES if k in lag})
+                    members.update({f"lag{j}_{k}": np.asarray(v, dtype=float) for k, v in lag.items() if np.ndim(v)})
             if data.get("gust") is not None:
                 meta["gust"] = {k: v for k, v in data["gust"].items() if k != "force"}
                 members[_GUST_MEMBER] = np.asarray(data["gust"]["force"], dtype=float)
@@ -481,9 +445,8 @@ def to_toml(data: Mapping[str, Any], header: str = "") -> str:
             lines.append(f"# {_MEANING[key]}")
             lines.append(f"{key} = {toml_matrix(data['matrices'][key])}")
     for lag in data.get("lags") or ():
-        lines += ["", "# aerodynamic lag term v^2 D s / (s + beta v / b), D = E F when factored", "[[lags]]",
-                  f"beta = {toml_float(lag['beta'])}"]
-        lines += [f"{k} = {toml_matrix(lag[k], zero=False)}" for k in _LAG_MATRICES if k in lag]
+        lines += ["", "# aerodynamic lag term v^2 D s / (s + beta v / b), D = E F when factored", "[[lags]]"]
+        lines += [f"{k} = {toml_value(v)}" for k, v in lag.items()]
     if data.get("gust") is not None:
         lines += _toml_gust(data["gust"])
     return "\n".join(lines) + "\n"

@@ -22,8 +22,6 @@ exact form above: ``G_r(s) = (N_0 + N_1 s) / Delta(s)`` with ``N(s) = [adj P]_(m
 order at ``s = 0`` (``G - G_r = O(s^2)``). At ``v = 0`` the lag roots are at ``s = 0``, ``N``
 and ``Delta`` share the factor ``s^(sum r_j)`` and ``N_0 = N_1 = 0``: the reduced lag model is
 undefined there and refused.
-
-May import: ``_core``, ``_validation``, ``errors``, ``lags``, ``lti``, ``poly``.
 """
 
 from __future__ import annotations
@@ -223,8 +221,7 @@ class ModelForms:
         """
         names = self.dofs + [f"d{n}" for n in self.dofs]
         for j, lag in enumerate(self._lags):
-            labels = self.dofs if lag.full else [str(k) for k in range(lag.states)]
-            names += [f"lag{j}[{x}]" for x in labels]
+            names += lag.state_labels(j, self.dofs)
         return names
 
     def state_space(self, v: float, reduced: bool = False,

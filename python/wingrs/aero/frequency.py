@@ -10,7 +10,6 @@ the frequency form of a :class:`wingrs.WingModel`, whose aerodynamic terms are
 ``Q(p) = -(B p / b + C + sum_j D_j p / (p + beta_j))`` at ``p = i k``.
 
 Holds: :class:`FrequencyModel`, :class:`WingModelForces`.
-May import: numpy, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.model``, ``wingrs.modelmeta``.
 """
 
 from __future__ import annotations
@@ -40,7 +39,7 @@ class WingModelForces:
     def __init__(self, model: WingModel) -> None:
         self.B, self.C = model.B, model.C
         self.b = model.reference_length or 1.0
-        self.lags = [(lag.D, lag.beta) for lag in model.lags]
+        self.lags = model.lags
 
     def __call__(self, k: np.ndarray) -> np.ndarray:
         """The forces at reduced frequencies ``k``, shape (K, m, m).
@@ -50,10 +49,11 @@ class WingModelForces:
         k : ndarray
             Reduced frequencies (>= 0).
         """
-        p = (1j * np.asarray(k, dtype=float))[:, None, None]
+        ik = 1j * np.asarray(k, dtype=float)
+        p = ik[:, None, None]
         out = -(self.B * p / self.b + self.C)
-        for D, beta in self.lags:
-            out = out - D * (p / (p + beta))
+        for lag in self.lags:
+            out = out - lag.forces(ik)
         return np.asarray(out)
 
 

@@ -16,8 +16,6 @@ dynamic pressure ``q_inf = dynamic_pressure * v^2`` (``rho / 2`` in SI units, 1 
 nondimensional model whose ``Q`` already holds the factor).
 
 Holds: :func:`fit_rfa`, :class:`RationalAero`.
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs.errors``,
-``wingrs.lags``, ``wingrs.model``, ``wingrs.aero._fit``.
 """
 
 from __future__ import annotations
@@ -95,7 +93,7 @@ class RationalAero(ValueEquality):
         p = (1j * kk)[:, None, None]
         out = self.Q0 + p * self.Q1 + p**2 * self.Q2
         for lag in self.lags:
-            out = out + (p / (p + lag.beta)) * lag.D
+            out = out + lag.forces(1j * kk)
         return np.asarray(out)
 
     def wing_model(self, A0: Any, A1: Any, A2: Any, *, dynamic_pressure: float = 1.0,

@@ -1,7 +1,6 @@
-"""``wingrs design``: a least-effort or Nyquist-array design on a wing model, printed or written as JSON.
+"""``wingrs design``: a design of any registered method on a wing model, printed or written as JSON.
 
-Holds: the subcommand's parser and :func:`run`. May import: ``._args``, ``._common``; the
-library lazily.
+Holds: the subcommand's parser and :func:`run`.
 """
 
 from __future__ import annotations
@@ -11,26 +10,18 @@ import json
 import sys
 from typing import Any
 
-from ._args import (
-    add_design_arguments,
-    add_model_arguments,
-    as_flags,
-    build_design,
-    check_output,
-    design_choices,
-    load_model,
-    positive_float,
-)
+from .._plain import plain
+from ._args import add_design_arguments, add_model_arguments, build_designs, check_output, load_model, positive_float
 from ._common import EXIT_OK
-
-METHODS = ("least-effort", "nyquist-array")
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the subcommand."""
-    p = sub.add_parser("design", help="design a least-effort or Nyquist-array controller for a wing model")
+    from ..design.registry import METHODS
+
+    p = sub.add_parser("design", help="design a controller for a wing model (--method " + ", ".join(METHODS) + ")")
     add_model_arguments(p)
-    p.add_argument("--method", required=True, choices=METHODS, help="the design method")
+    p.add_argument("--method", required=True, choices=list(METHODS), help="the design method")
     add_design_arguments(p)
     p.add_argument("--v-max", type=positive_float, default=None,
                    help="also search the closed-loop flutter speed up to this speed")
@@ -39,55 +30,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _matrix(a: Any) -> Any:
-    import numpy as np
-
-    return np.asarray(a).tolist()
-
-
-def plain(obj: Any) -> Any:
-    """``obj`` with non-finite floats as None (strict JSON) and numpy scalars as Python numbers."""
-    import math
-
-    import numpy as np
-
-    if isinstance(obj, dict):
-        return {k: plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [plain(v) for v in obj]
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
 def design_report(design: Any, method: str, model: Any, flutter: Any) -> dict[str, Any]:
-    """The design as plain data."""
+    """The design as plain data: the model, the method and the design's own :meth:`~wingrs.design.Design.summary`."""
     out: dict[str, Any] = {"model": getattr(model, "name", "wing"), "m": int(model.size), "method": method,
-                           "v": design.v}
-    if method == "least-effort":
-        out.update(design.summary())
-        if design.notch is not None:
-            out["notch"] = design.notch.coefficients()._asdict()
-    else:
-        out.update({"Kp": _matrix(design.Kp), "gains": _matrix(design.gains), "prefilter": _matrix(design.prefilter),
-                    "reduced": design.reduced, "row_dominance": design.array.dominance("row").max_ratio,
-                    "rosenbrock": {"applicable": design.rosenbrock.applicable, "stable": design.rosenbrock.stable,
-                                   "reason": design.rosenbrock.reason},
-                    "stability": design.stability.to_dict()})
+                           "v": design.v, **design.summary()}
     if flutter is not None:
         out["closed_loop_flutter"] = flutter.to_dict()
     return plain(out)
 
 
 def _text(rep: dict[str, Any], design: Any) -> str:
-    lines = [f"{rep['model']}: m = {rep['m']}, {rep['method']} design at v = {rep['v']:g}"]
-    keys = ("k", "h", "P", "K", "H") if rep["method"] == "least-effort" else ("Kp", "gains", "prefilter")
-    if rep["method"] == "least-effort":
-        lines.append(f"x = {rep['x']:g}, b0 = {rep['b0']:.6g}, minimum effort index J = {rep['J_opt']:.6g}")
-    for key in keys:
-        lines.append(f"{key} = {rep[key]}")
+    import numpy as np
+
+    lines = [f"{rep['model']}: m = {rep['m']}, {rep['method']} design at v = {rep['v']:g}", design.describe()]
+    lines += [f"{key} = {plain(np.asarray(val).tolist())}" for key, val in design.gain_table().items()]
     lines.append(f"stability: {design.stability.describe()}")
     if "closed_loop_flutter" in rep:
         fl = rep["closed_loop_flutter"]
@@ -98,15 +54,9 @@ def _text(rep: dict[str, Any], design: Any) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Check every flag and the output path, then design."""
-    from ..errors import InputError
-
     out = check_output(args.out, "--out", (".json",))
     model = load_model(args)
-    choices = design_choices(args, args.method, model.size)
-    try:
-        design = build_design(model, args.method, choices, args.v)
-    except InputError as exc:
-        raise as_flags(exc) from None
+    design = build_designs(args, model, [args.method])[args.method]
     flutter = None
     if args.v_max is not None:
         from ..analysis import closed_loop_flutter

@@ -3,8 +3,7 @@
 Holds: the subcommand's arguments and their checks (before any long work: exit 2 with one
 line for a bad ``--runs``, ``--format``, output path or model). ``--model thesis`` is the
 thesis wing; a file needs ``WingModel.from_file``; a model's gust input (the ``[gust]`` table) becomes
-the report's turbulence comparison. May import: ``wingrs.report`` and
-``wingrs.model`` (lazily) and ``wingrs.cli._common``.
+the report's turbulence comparison.
 """
 
 from __future__ import annotations
@@ -49,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
     from .._validation import as_int
     from ..report import Turbulence, check_output, model_report
-    from ..report.generic import default_designs, default_settings
+    from ..report.study.defaults import default_designs, default_settings
     from .reproduce import _int
 
     out, runs = check_output(args.out, args.format, _int(args.runs, "--runs"))

@@ -13,9 +13,6 @@ with least effort fair.
 
 Holds: :class:`LqgDesign`, :func:`lqg_design`, :func:`lqg_for_suppression` and
 :func:`dc_suppression`.
-May import: numpy, scipy, ``wingrs._validation``, ``wingrs._equality``,
-``wingrs.closedloop``, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.model``,
-``wingrs.design._plant``, ``wingrs.design.stability``.
 """
 
 from __future__ import annotations
@@ -31,14 +28,15 @@ from ..closedloop import ClosedLoop, DynamicController, close_loop
 from ..errors import DesignError, InputError
 from ..lti import StateSpace
 from ..model import WingModel
-from ._plant import ClosesAroundModel, design_speed
+from ._plant import design_speed
+from .contract import Design
 from .stability import DesignStability, assess_stability
 
 __all__ = ["LqgDesign", "lqg_design", "lqg_for_suppression", "dc_suppression"]
 
 
 @dataclass(frozen=True, eq=False)
-class LqgDesign(ClosesAroundModel, ValueEquality):
+class LqgDesign(Design, ValueEquality):
     """An LQG controller designed on a plant model.
 
     Attributes
@@ -73,6 +71,22 @@ class LqgDesign(ClosesAroundModel, ValueEquality):
         m = B.shape[1]
         return DynamicController(Ak, B @ self.N, self.L, -self.K, self.N, np.zeros((m, m)),
                                  [f"r[{i}]" for i in range(m)], "LQG", {"q": self.q, "rho": self.rho})
+
+    def gain_table(self) -> dict[str, np.ndarray]:
+        """Regulator and estimator gains."""
+        return {"K": self.K, "L": self.L}
+
+    def summary(self) -> dict[str, Any]:
+        """The design as plain data."""
+        return {"q": self.q, "rho": self.rho, "K": self.K.tolist(), "L": self.L.tolist(), "N": self.N.tolist(),
+                "reduced": self.reduced, "states": int(self.plant.A.shape[0]),
+                "stability": None if self.stability is None else self.stability.to_dict()}
+
+    def describe(self) -> str:
+        """The weights and the estimator in one line."""
+        plant = {True: "the reduced plant", False: "the full plant", None: "the given plant"}[self.reduced]
+        return (f"LQR weight q = {self.q:.6g} on the outputs, measurement-noise intensity rho = {self.rho:.6g}, "
+                f"Kalman estimator of {self.plant.A.shape[0]} states on {plant}")
 
 
 def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_bandwidth: float = 0.1,
@@ -138,7 +152,7 @@ def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_ba
     S = np.eye(m) if Ss is None else as_matrix(Ss, "Ss", (m, m))
     # DC gain r -> y of the loop around the real plant with N = I, then scale: T0(N) = T0(I) N
     tmp = LqgDesign(K, L, np.eye(m), qv, rv, aug, model, v, reduced)
-    T0 = _dc(close_loop(plant, tmp.controller()), "r")
+    T0 = close_loop(plant, tmp.controller()).dcgain()  # y from r
     if np.linalg.cond(T0) > 1e12:
         raise DesignError("the LQG loop has a singular DC gain from r to y; no prefilter gives Ss")
     N = np.linalg.solve(T0, S)
@@ -151,18 +165,8 @@ def lqg_design(plant: StateSpace, q: float, *, rho: float = 1e-4, disturbance_ba
     return replace(d, stability=st)
 
 
-def _dc(cl: ClosedLoop, which: str) -> np.ndarray:
-    G = cl.system.dcgain()
-    ys = [cl.system.output_index(o) for o in cl.y_labels]
-    if which == "r":
-        ins = [cl.system.input_index(i) for i in cl.controller.references]
-    else:
-        ins = [cl.system.input_index(i) for i in cl.delta_labels]
-    return G[np.ix_(ys, ins)]
-
-
 def dc_suppression(cl: ClosedLoop) -> np.ndarray:
-    """Steady-state suppression ``100 (1 - S_ii(0))`` of each output disturbance, in percent.
+    """Steady-state suppression of each output disturbance, in percent (:meth:`ClosedLoop.suppression`).
 
     Parameters
     ----------
@@ -176,10 +180,10 @@ def dc_suppression(cl: ClosedLoop) -> np.ndarray:
     """
     if not isinstance(cl, ClosedLoop):
         raise InputError(f"`cl` must be a ClosedLoop; got {type(cl).__name__}")
-    verdict = cl.verdict()
-    if verdict != "stable":
-        raise DesignError(f"`cl` is {verdict}: a loop that is not stable has no steady-state suppression")
-    return 100.0 * (1.0 - np.diag(_dc(cl, "delta")))
+    try:
+        return cl.suppression()
+    except DesignError as exc:
+        raise DesignError(f"`cl`: {exc}") from None
 
 
 def lqg_for_suppression(target: float, model: WingModel, v: float | None = None, *, reduced: bool = False,

@@ -6,9 +6,7 @@ from noise stream ``i`` of the seed) and is reduced at once to exact moments
 and whichever process ran each chunk. :func:`simulate_chunk` is the only call into the engine.
 
 Holds: the columns, :class:`SweepSpec`, :class:`ChunkTask`, :class:`Cell`, :class:`ChunkStats`,
-:func:`run_chunk`, :func:`build_cells`, :func:`cell_row`. May import: numpy, ``wingrs.analysis``,
-``wingrs.closedloop``, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.simulate``, ``wingrs._validation``,
-``._exact``.
+:func:`run_chunk`, :func:`build_cells`, :func:`cell_row`.
 """
 
 from __future__ import annotations
@@ -26,6 +24,7 @@ import numpy as np
 from .._validation import as_int
 from ..analysis import loop_builder
 from ..closedloop import ClosedLoop
+from ..design.contract import Design
 from ..errors import InputError, NumericOverflowError, SimulationWarning
 from ..lti import StateSpace
 from ..simulate import WhiteNoise, simulate_summary
@@ -36,8 +35,9 @@ from ._exact import ExactMoments
 #: ``"stable"``, ``"marginal"`` or ``"unstable"``) is ``"stable"``.
 BASE_COLUMNS = ["design", "v", "plant", "disturbance", "runs", "diverged", "stable", "verdict", "energy_mean",
                 "energy_ci_low", "energy_ci_high"]
-#: Per-channel columns, ``{i}`` the channel: RMS and peak of ``y[i]``, steady-state suppression of ``delta[i]``.
-CHANNEL_COLUMNS = ["rms_y{i}", "peak_y{i}", "suppression_{i}"]
+#: Per-channel columns, ``{i}`` the channel: RMS and peak of ``y[i]``, steady-state suppression of ``delta[i]``,
+#: RMS and peak of the actuator force ``f[i]`` (RMS and peak are means over the runs that did not diverge).
+CHANNEL_COLUMNS = ["rms_y{i}", "peak_y{i}", "suppression_{i}", "rms_f{i}", "peak_f{i}"]
 #: Hold time of the default disturbance (seconds).
 DEFAULT_HOLD = 0.01
 #: 97.5 % quantile of the standard normal (the 95 % confidence interval of the mean energy).
@@ -55,7 +55,8 @@ def sweep_columns(m: int) -> list[str]:
     Returns
     -------
     list of str
-        :data:`BASE_COLUMNS`, then ``rms_y0 .. rms_y{m-1}``, ``peak_y0 ..``, ``suppression_0 ..``.
+        :data:`BASE_COLUMNS`, then ``rms_y0 .. rms_y{m-1}``, ``peak_y0 ..``, ``suppression_0 ..``,
+        ``rms_f0 ..``, ``peak_f0 ..``.
     """
     mm = as_int(m, "m", minimum=1, maximum=100_000)
     return BASE_COLUMNS + [c.format(i=i) for c in CHANNEL_COLUMNS for i in range(mm)]
@@ -150,14 +151,6 @@ def chunks(runs: int, per: int) -> Iterator[tuple[int, int]]:
         yield first, min(per, runs - first)
 
 
-def _suppression(cl: ClosedLoop) -> list[float]:
-    G = cl.system.dcgain()
-    ys = [cl.system.output_index(o) for o in cl.y_labels]
-    ds = [cl.system.input_index(d) for d in cl.delta_labels]
-    S = G[np.ix_(ys, ds)]
-    return [float(100 * (1 - S[i, i])) for i in range(min(S.shape))]
-
-
 def cell_row(cell: Cell, stats: ChunkStats, columns: list[str]) -> dict[str, Any]:
     """The table row of a finished cell (Python scalars only, so rows read back from a file compare equal)."""
     ok = stats.runs - stats.diverged
@@ -171,11 +164,13 @@ def cell_row(cell: Cell, stats: ChunkStats, columns: list[str]) -> dict[str, Any
                 "runs": int(stats.runs), "diverged": int(stats.diverged), "stable": stable, "verdict": verdict,
                 "energy_mean": mean, "energy_ci_low": mean - hw, "energy_ci_high": mean + hw})
     if ok:
-        for i, (r, p) in enumerate(zip(stats.rms, stats.peak, strict=True)):
-            row[f"rms_y{i}"] = r.mean()
-            row[f"peak_y{i}"] = p.mean()
-    for i, s in enumerate(_suppression(cell.loop) if stable else []):
-        row[f"suppression_{i}"] = s
+        m = len(cell.loop.y_labels)  # the statistics are of y[0..m-1], then of f[0..m-1]
+        for j, (r, p) in enumerate(zip(stats.rms, stats.peak, strict=True)):
+            what, i = ("y", j) if j < m else ("f", j - m)
+            row[f"rms_{what}{i}"] = r.mean()
+            row[f"peak_{what}{i}"] = p.mean()
+    for i, s in enumerate(cell.loop.suppression() if stable else []):
+        row[f"suppression_{i}"] = float(s)
     return row
 
 
@@ -188,9 +183,9 @@ def build_cells(designs: Mapping[str, Any], vs: np.ndarray, reduced: bool, place
     """Every design's closed loop at every speed, in the table's order (design-major)."""
     cells = []
     for name, design in designs.items():
-        custom = not hasattr(design, "closed_loop")
+        custom = not isinstance(design, Design)
         if custom and not callable(design):
-            raise InputError(f"design {name!r} in `designs` must have a closed_loop(v) method or be a callable "
+            raise InputError(f"design {name!r} in `designs` must be a wingrs.design.Design or a callable "
                              f"v -> ClosedLoop; got {type(design).__name__}")
         build = loop_builder(design) if custom else loop_builder(design, reduced, placement)
         plant, place = ("custom", "custom") if custom else ("reduced" if reduced else "full", placement)
@@ -201,6 +196,7 @@ def build_cells(designs: Mapping[str, Any], vs: np.ndarray, reduced: bool, place
                 raise NumericOverflowError(f"`velocities`: design {name!r} at v = {v:g}: {exc}") from None
             if not isinstance(cl, ClosedLoop):
                 raise InputError(f"design {name!r} must give a ClosedLoop at v = {v:g}; got {type(cl).__name__}")
-            task = ChunkTask(cl.system, noise or _default_noise(cl), tuple(cl.u_labels), tuple(cl.y_labels))
+            forces = tuple(f"f[{i}]" for i in range(len(cl.y_labels)))
+            task = ChunkTask(cl.system, noise or _default_noise(cl), tuple(cl.u_labels), (*cl.y_labels, *forces))
             cells.append(Cell(str(name), float(v), plant, place, cl, task))
     return cells

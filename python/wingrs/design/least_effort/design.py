@@ -4,9 +4,6 @@ Holds: :class:`LeastEffortDesign` (gains, the effort index, the root locus, its 
 and its stability on the design and the full plant), :func:`least_effort` (a design on a
 given plant) and :func:`design_wing` (a design on a wing model's reduced plant, optionally
 notch-compensated).
-May import: numpy, ``wingrs._validation``, ``wingrs._equality``, ``wingrs._warnings``, ``wingrs.closedloop``,
-``wingrs.errors``, ``wingrs.lti``, ``wingrs.model``, ``wingrs.design._plant``,
-``wingrs.design.notch``, ``wingrs.design.stability`` and the sibling modules of this package.
 """
 
 from __future__ import annotations
@@ -22,6 +19,7 @@ from ..._validation import as_int, as_matrix, as_positive, as_real, as_real_arra
 from ..._warnings import warn_user
 from ...closedloop import (
     ClosedLoop,
+    Compensator,
     StaticController,
     close_loop,
     conventional,
@@ -33,6 +31,7 @@ from ...errors import DesignError, DesignWarning, InputError
 from ...lti import TransferMatrix, damping
 from ...model import WingModel
 from .._plant import design_plant, design_speed
+from ..contract import Design
 from ..notch import NotchDesign, compensated_plant
 from ..stability import DesignStability, assess_stability
 from .effort import EffortIndex, effort_index, first_degree_numerator, index_of, inner_gains, q_matrix
@@ -46,7 +45,7 @@ _STRUCTURES = ("inner", "dual", "conventional")
 
 
 @dataclass(frozen=True, eq=False)
-class LeastEffortDesign(ValueEquality):
+class LeastEffortDesign(Design, ValueEquality):
     """A least-effort dual-loop design and everything it was built from.
 
     Attributes
@@ -139,6 +138,29 @@ class LeastEffortDesign(ValueEquality):
             return distribute_gains(self.K, self.H, alpha)
         raise InputError(f"`structure` must be 'dual' or 'conventional'; got {structure!r}")
 
+    def variant(self, n: Any = None, F: Any = None) -> LeastEffortDesign:
+        """The same design problem at another gain ratio and outer feedback gain: :func:`least_effort` on this
+        design's plant with its zero, ``b0``, ``Ss``, notch and model.
+
+        Parameters
+        ----------
+        n : float or sequence, optional
+            Gain ratio(s) (default: the least-effort optimum).
+        F : float or array_like, optional
+            Outer feedback gain(s) (default: this design's).
+
+        Returns
+        -------
+        LeastEffortDesign
+
+        Warns
+        -----
+        DesignWarning
+            As :func:`least_effort`.
+        """
+        return least_effort(self.plant, self.x, self.b0, n=n, Ss=self.Ss, F=self.F if F is None else F,
+                            model=self.model, v=self.v, notch=self.notch)
+
     def controller(self, structure: str = "dual") -> StaticController:
         """The control law of a structure: ``"inner"``, ``"dual"`` or ``"conventional"``.
 
@@ -186,9 +208,13 @@ class LeastEffortDesign(ValueEquality):
         plant = design_plant(self.model, self.v, model, v, reduced)
         return self._close(plant, structure, disturbance, extra_outputs, with_notch=True)
 
+    def compensator(self) -> Compensator | None:
+        """The notch compensator (None without a notch)."""
+        return None if self.notch is None else self.notch.compensator
+
     def _close(self, plant: Any, structure: str, disturbance: str, extra_outputs: Any,
                with_notch: bool) -> ClosedLoop:
-        comp = self.notch.compensator if (with_notch and self.notch is not None) else None
+        comp = self.compensator() if with_notch else None
         extras = dict(extra_outputs or {})
         m = len(self.h)
         norm_k = float(np.sqrt(self.k @ self.k))
@@ -196,6 +222,20 @@ class LeastEffortDesign(ValueEquality):
             extras.setdefault(f"inner_index[{j}]", norm_k * self.h[j] * np.eye(m)[j])
         return close_loop(plant, self.controller(structure), compensator=comp, disturbance=disturbance,
                           extra_outputs=extras)
+
+    def gain_table(self) -> dict[str, np.ndarray]:
+        """Inner-loop, outer-loop and conventional gains, and the notch's coefficients (b1, b2, a1, a2)."""
+        out = {n: np.atleast_1d(np.asarray(getattr(self, n), dtype=float)) for n in ("k", "h", "P", "F", "K", "H")}
+        if self.notch is not None:
+            nt = self.notch
+            out["notch (b1, b2, a1, a2)"] = np.array([nt.b1, nt.b2, nt.a1, nt.a2])
+        return out
+
+    def describe(self) -> str:
+        """The zero, the root-locus gain, the gain ratio and the effort index in one line."""
+        notch = "" if self.notch is None else ", behind a notch compensator"
+        n = f"gain ratio n = {self.n:.6g}" if np.isfinite(self.n) else f"input direction k = {np.round(self.k, 6)}"
+        return f"x = {self.x:g}, b0 = {self.b0:.6g}, {n}, minimum effort index J = {self.J.J_opt:.6g}{notch}"
 
     def summary(self) -> dict[str, Any]:
         """The design as plain data."""
@@ -206,6 +246,7 @@ class LeastEffortDesign(ValueEquality):
             "P": self.P.tolist(), "K": self.K.tolist(), "H": self.H.tolist(), "J_opt": self.J.J_opt,
             "inner_poles": [[float(p.real), float(p.imag)] for p in self.inner_poles],
             "inner_damping": zeta.tolist(),
+            "notch": None if self.notch is None else self.notch.coefficients()._asdict(),
             "stability": None if self.stability is None else self.stability.to_dict(),
         }
 

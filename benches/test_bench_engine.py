@@ -1,9 +1,10 @@
-"""Engine benchmarks (W1, shortened): wingrs against numba, numpy, scipy and python-control on the same noise.
+"""Engine benchmarks (W1, shortened): wingrs against numba, JAX, numpy, scipy and python-control.
 
 ``wingrs bench`` runs the full W1 workload (10,000 runs x 10 s), interleaved and repeated, and prints the
 median ratios with their spread and the roofline. Here each tool is a pytest-benchmark of a short W1
 (CI runs each once with ``--benchmark-disable`` so that they cannot rot); each checks its energies
-against ``scipy.signal.lsim`` on the same noise.
+against ``scipy.signal.lsim`` on the same noise, or (the peers drawing their own normals) against
+the engine's mean energy within 4 standard errors.
 """
 
 from __future__ import annotations
@@ -23,8 +24,17 @@ _, REF = bench_peers.lsim_loop(*M, W, W1.tgrid, DT)
 GROUP = f"W1 short: {RUNS} runs x {T_END:g} s"
 
 
+NO_NUMBA = pytest.mark.skipif(not bench_peers.numba_available(), reason="numba is not installed (wingrs[bench])")
+NO_JAX = pytest.mark.skipif(not bench_peers.jax_available(), reason="JAX is not installed (wingrs[bench])")
+
+
 def _agrees(E):
     np.testing.assert_allclose(E[:SUB], REF, rtol=1e-6)
+
+
+def _agrees_statistically(E):
+    _, engine = bench._wingrs(W1, RUNS, DT, 1, None)
+    assert abs(bench._z(E, engine)) < bench.Z_TOL
 
 
 @pytest.mark.benchmark(group=GROUP)
@@ -39,24 +49,31 @@ def test_wingrs_one_thread(benchmark):
     _agrees(E)
 
 
-@pytest.mark.benchmark(group=GROUP)
-@pytest.mark.skipif(not bench_peers.numba_available(), reason="numba is not installed (pip install 'wingrs[bench]')")
-def test_numba_prange_rk4(benchmark):
-    bench_peers.numba_rk4(*M, 8, 2, DT, 0)  # compile outside the timing
-    _, E = benchmark.pedantic(bench_peers.numba_rk4, args=(*M, RUNS, W1.n_steps, DT, 0), rounds=2)
-    _agrees(E)
+def _batch(benchmark, peer):
+    # each call times only its kernel or scan (compiled, or loaded from numba's cache, before)
+    return benchmark.pedantic(getattr(bench_peers, peer), args=(*M, RUNS, W1.n_steps, DT, 0), rounds=2)[1]
 
 
 @pytest.mark.benchmark(group=GROUP)
-def test_numpy_batch_rk4(benchmark):
-    _, E = benchmark.pedantic(bench_peers.numpy_rk4, args=(*M, RUNS, W1.n_steps, DT, 0), rounds=2)
-    _agrees(E)
+@pytest.mark.parametrize("peer", [pytest.param("numba_rk4", marks=NO_NUMBA), pytest.param("jax_onestep", marks=NO_JAX),
+                                  "numpy_rk4", "numpy_map"])
+def test_batch_peer_on_the_engines_noise(benchmark, peer):
+    _agrees(_batch(benchmark, peer))
 
 
 @pytest.mark.benchmark(group=GROUP)
-def test_numpy_batch_one_step_matrix(benchmark):
-    _, E = benchmark.pedantic(bench_peers.numpy_map, args=(*M, RUNS, W1.n_steps, DT, 0), rounds=2)
-    _agrees(E)
+@NO_NUMBA
+def test_numba_prange_one_step_normals_in_kernel(benchmark):
+    E = _batch(benchmark, "numba_onestep")
+    _, own = bench_peers.lsim_loop(*M, bench_peers.numba_noise(SUB, W1.tgrid.size, 0), W1.tgrid, DT)
+    np.testing.assert_allclose(E[:SUB], own, rtol=1e-6)
+    _agrees_statistically(E)
+
+
+@pytest.mark.benchmark(group=GROUP)
+@NO_JAX
+def test_jax_scan_one_step_jax_random(benchmark):
+    _agrees_statistically(_batch(benchmark, "jax_onestep_random"))
 
 
 @pytest.mark.benchmark(group=f"W1 per run: {SUB} runs x {T_END:g} s")

@@ -28,7 +28,8 @@ LAYERS = {
     "analysis": 7, "sweep": 7,
     "thesis": 8,
     "report": 9,
-    "bench": 10, "bench_peers": 10, "_numba_rk4": 10, "cli": 10, "__main__": 10,
+    "bench": 10, "bench_peers": 10, "bench_roofline": 10, "_numba_kernels": 10, "_jax_scan": 10, "cli": 10,
+    "__main__": 10,
 }
 TOP = "__init__"  # the package's exports: above every layer
 

@@ -4,40 +4,38 @@ W1 is the chapter-5 loop (reduced plant at v = 0, the notch compensator of
 equation 5.1, the least-effort dual loop with x = 6, b0 = 1, f = 0.55 and
 Ss = [[1, 0.1], [0.1, 1]]), driven by white noise of standard deviation 1
 held for one step on both output-disturbance channels, energy of ``u1, u2``.
-Every tool integrates the same system on the same noise (the engine's
-streams, exported with :class:`wingrs.NoiseStream`), in one process.
+Every tool integrates the same system in one process; most on the same noise (the engine's
+streams, exported with :class:`wingrs.NoiseStream`), two (numba's one-step kernel and JAX
+with ``jax.random``) on normals they draw themselves inside their timing.
 
 How it is measured: the contenders run round-robin, one after another within
 each repeat and the repeats one after another, so a change of the machine's load
 falls on all of them alike; each repeat gives every tool's time per run divided
 by wingrs's (all threads) in the same repeat, and the table prints the median of
 those ratios and their range (min-max). The load average and core count are
-printed with it. The agreement column compares each tool, wingrs included, with
-``scipy.signal.lsim`` on identical noise (wingrs reads the same explicit array
-through ``inputs=``): the largest relative difference of the run energies.
+printed with it, and the instruction set the engine ran on. The agreement columns
+compare each tool, wingrs included, with ``scipy.signal.lsim`` on identical noise (wingrs
+reads the same explicit array through ``inputs=``; numba's in-kernel normals are reproduced
+with numpy's ``RandomState``): the largest relative difference of the run energies; and a
+tool drawing its own normals with the engine statistically: ``z``, the difference of the
+mean energies in standard errors (agreement: ``|z| < 4``).
 
-The roofline: a float64 matrix product (numpy's BLAS, all cores) measured in the
-same run, against the engine on random stable systems of n = 12, 24, 48, 96
-states with noise on two inputs, energy of two outputs, counting the engine's
-useful floating-point work per run and step: ``2 (n + q)(n + p) + 2 q`` (the
-one-step matrix on state and input, the outputs, their squares). Each engine call
-does 2e10 of it, so that the call's fixed analysis (eigenvalues, step map and
-divergence bounds: about 10 ms at n = 96) is amortised as in Monte Carlo use;
-the runs are whole passes of two 8-run groups on every core.
+The roofline is :mod:`wingrs.bench_roofline`'s.
 
 Imports: numpy, ``wingrs.closedloop``, ``wingrs.simulate``, ``wingrs.thesis`` (the
-W1 loop), ``wingrs.bench_peers``.
+W1 loop), ``wingrs.bench_peers`` (numba and JAX only through it, when installed), ``wingrs.bench_roofline``.
 """
 
 from __future__ import annotations
 
-import json
+import functools
 import logging
 import os
 import statistics
 import subprocess
 import sys
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -45,15 +43,21 @@ from typing import Any
 import numpy as np
 
 from . import bench_peers as peers_mod
+from .bench_roofline import RooflineRow, roofline, roofline_fresh
 from .closedloop import ClosedLoop
-from .lti import StateSpace
 from .simulate import WhiteNoise, simulate_summary, time_grid
 
 _log = logging.getLogger("wingrs.bench")
 __all__ = ["w1_loop", "BenchRow", "BenchReport", "run_w1", "RooflineRow", "roofline", "roofline_fresh",
            "summary_peak_memory", "PEERS"]
 
-PEERS = ("numba_rk4", "numpy_rk4", "numpy_map", "lsim", "forced_response")
+PEERS = ("numba_rk4", "numba_onestep", "jax_onestep", "jax_onestep_random", "numpy_rk4", "numpy_map", "lsim",
+         "forced_response")
+
+#: Largest relative energy difference from lsim on identical noise (RK4 against the exact hold: ~1e-10 at W1).
+SAME_NOISE_TOL = 1e-6
+#: Largest difference of mean energies from the engine's, in standard errors, for tools drawing their own noise.
+Z_TOL = 4.0
 
 
 def w1_loop() -> ClosedLoop:
@@ -74,19 +78,10 @@ class BenchRow:
     ratio_min: float
     ratio_max: float
     max_rel_energy_diff: float  # against scipy lsim on the same noise (nan: not compared)
-
-
-@dataclass(frozen=True)
-class RooflineRow:
-    """The engine on a random stable system of ``n`` states."""
-
-    n: int
-    runs: int
-    steps: int
-    gflops: float  # median over the repeats
-    fraction: float  # median over the repeats of engine GFLOP/s / matmul GFLOP/s
-    fraction_min: float
-    fraction_max: float
+    mean_energy_z: float = float("nan")  # (mean E - engine's mean E) / its standard error (nan: not compared)
+    noise: str = "engine"  # "engine": the engine's noise; "own": drawn by the tool inside its timing
+    how: str = ""  # how the tool is written, one line
+    agrees: bool = True  # rel. difference below SAME_NOISE_TOL and |z| below Z_TOL, where compared
 
 
 @dataclass
@@ -118,17 +113,24 @@ class BenchReport:
                  f"{i.get('threads', '?')} threads",
                  f"{self.repeats} repeats, contenders interleaved (round-robin per repeat); "
                  "ratio = time per run / wingrs (all threads) time per run in the same repeat",
-                 "wingrs's times include generating its noise; the peers' exclude it (generated before each block)",
+                 "wingrs's times include generating its noise; noise 'engine': the peer's excludes it (generated "
+                 "before each block); 'own': drawn inside the peer's timing",
+                 f"peers: {_versions(i)}",
                  "",
-                 f"{'tool':34s} {'runs':>6s} {'ms/run':>10s} {'x wingrs':>9s} {'(min - max)':>17s} "
-                 f"{'vs lsim rel dE':>15s}"]
+                 f"{'tool':44s} {'runs':>6s} {'ms/run':>10s} {'x wingrs':>9s} {'(min - max)':>17s} {'noise':>6s} "
+                 f"{'vs lsim rel dE':>15s} {'z vs engine':>11s}"]
         for r in self.rows:
             spread = f"({r.ratio_min:.3g} - {r.ratio_max:.3g})"
-            lines.append(f"{r.tool:34s} {r.runs_timed:6d} {r.ms_per_run:10.4f} {r.ratio:9.3g} {spread:>17s} "
-                         f"{r.max_rel_energy_diff:15.2e}")
+            lines.append(f"{r.tool:44s} {r.runs_timed:6d} {r.ms_per_run:10.4f} {r.ratio:9.3g} {spread:>17s} "
+                         f"{r.noise:>6s} {_num(r.max_rel_energy_diff, '.2e'):>15s} {_num(r.mean_energy_z, '.2f'):>11s}"
+                         + ("" if r.agrees else "  DISAGREES"))
+        lines += ["", "how each tool is written:"] + [f"  {r.tool}: {r.how}" for r in self.rows]
         if self.roofline:
-            lines += ["", f"roofline (in a fresh process): float64 matmul {self.matmul_gflops:.1f} GFLOP/s (median, "
-                          "all cores); engine useful GFLOP/s and fraction of it (median, min - max)"]
+            lines += ["", f"roofline (in a fresh process, engine {i.get('isa', '?')}, {i.get('cores', '?')} cores, "
+                          f"load {i.get('roofline_load_before', '?')} before, "
+                          f"{i.get('roofline_load_after', '?')} after): "
+                          f"float64 matmul {self.matmul_gflops:.1f} GFLOP/s (median, all cores); engine useful "
+                          "GFLOP/s and fraction of it (median, min - max)"]
             lines.append(f"{'n':>4s} {'runs':>7s} {'steps':>6s} {'GFLOP/s':>8s} {'fraction':>9s} {'(min - max)':>15s}")
             for f in self.roofline:
                 lines.append(f"{f.n:4d} {f.runs:7d} {f.steps:6d} {f.gflops:8.2f} {f.fraction:9.1%} "
@@ -137,9 +139,19 @@ class BenchReport:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data."""
-        return {"runs": self.runs, "t_end": self.t_end, "dt": self.dt, "nstates": self.nstates,
-                "repeats": self.repeats, "info": self.info, "rows": [r.__dict__ for r in self.rows],
-                "matmul_gflops": self.matmul_gflops, "roofline": [f.__dict__ for f in self.roofline]}
+        return {**_plain({"runs": self.runs, "t_end": self.t_end, "dt": self.dt, "nstates": self.nstates,
+                          "repeats": self.repeats, "matmul_gflops": self.matmul_gflops}),
+                "info": self.info, "rows": [_plain(r.__dict__) for r in self.rows],
+                "roofline": [f.__dict__ for f in self.roofline]}
+
+
+def _num(x: float, fmt: str) -> str:
+    return "-" if x != x else format(x, fmt)
+
+
+def _plain(d: dict[str, Any]) -> dict[str, Any]:
+    """A row as JSON-safe data: a value not computed (nan) is None."""
+    return {k: None if isinstance(v, float) and v != v else v for k, v in d.items()}
 
 
 @dataclass(frozen=True)
@@ -184,24 +196,47 @@ def _wingrs_on(w: _W1, W: np.ndarray, dt: float) -> np.ndarray:
                             rule="rectangle").energy
 
 
+@dataclass(frozen=True)
+class _Contender:
+    fn: Callable[[], tuple[float, np.ndarray]]  # () -> (seconds, energies of the runs timed, padding included)
+    how: str
+    noise: str = "engine"
+
+
+#: Peer key -> (row name, "engine" or "own" noise, the library it needs or None).
+_PEER_ROWS = {
+    "numba_rk4": ("numba prange RK4 (4 stages)", "engine", "numba"),
+    "numba_onestep": ("numba prange one-step, normals in kernel", "own", "numba"),
+    "jax_onestep": ("JAX lax.scan one-step matrix", "engine", "jax"),
+    "jax_onestep_random": ("JAX lax.scan one-step matrix, jax.random", "own", "jax"),
+    "numpy_rk4": ("numpy batch RK4 (4 stages)", "engine", None),
+    "numpy_map": ("numpy batch one-step matrix", "engine", None),
+    "lsim": ("scipy.signal.lsim loop", "engine", None),
+    "forced_response": ("control.forced_response loop", "engine", None),
+}
+_WINGRS_HOW = ("the engine: simulate_summary(rule='rectangle'), RK4 one-step map in SIMD lanes over runs, "
+               "its ChaCha8 + Box-Muller noise generated inside the timing")
+
+
+def _available(lib: str | None) -> bool:
+    return lib is None or (peers_mod.numba_available() if lib == "numba" else peers_mod.jax_available())
+
+
 def _contenders(w: _W1, runs: int, nr: int, sub: int, dt: float, seed: int, peers: tuple[str, ...],
-                W: np.ndarray) -> dict[str, tuple[int, Callable[[], tuple[float, np.ndarray]]]]:
-    """Name -> (runs timed, callable returning (seconds, energies of those runs))."""
+                W: np.ndarray) -> dict[str, _Contender]:
+    """Row name -> contender, wingrs first, then the requested peers that can be imported."""
     m = (w.A, w.B, w.C, w.D)
-    c: dict[str, tuple[int, Callable[[], tuple[float, np.ndarray]]]] = {
-        "wingrs (1 thread)": (runs, lambda: _wingrs(w, runs, dt, seed, 1)),
-        f"wingrs ({os.cpu_count()} threads)": (runs, lambda: _wingrs(w, runs, dt, seed, None)),
-    }
-    if "numba_rk4" in peers and peers_mod.numba_available():
-        c["numba prange RK4 (4 stages)"] = (nr, lambda: peers_mod.numba_rk4(*m, nr, w.n_steps, dt, seed))
-    if "numpy_rk4" in peers:
-        c["numpy batch RK4 (4 stages)"] = (nr, lambda: peers_mod.numpy_rk4(*m, nr, w.n_steps, dt, seed))
-    if "numpy_map" in peers:
-        c["numpy batch one-step matrix"] = (nr, lambda: peers_mod.numpy_map(*m, nr, w.n_steps, dt, seed))
-    if "lsim" in peers:
-        c["scipy.signal.lsim loop"] = (sub, lambda: peers_mod.lsim_loop(*m, W, w.tgrid, dt))
-    if "forced_response" in peers:
-        c["control.forced_response loop"] = (sub, lambda: peers_mod.forced_response_loop(*m, W, w.tgrid, dt))
+    c = {"wingrs (1 thread)": _Contender(lambda: _wingrs(w, runs, dt, seed, 1), _WINGRS_HOW + ", 1 thread"),
+         f"wingrs ({os.cpu_count()} threads)": _Contender(lambda: _wingrs(w, runs, dt, seed, None), _WINGRS_HOW)}
+    for key, (name, noise, lib) in _PEER_ROWS.items():
+        if key not in peers or not _available(lib):
+            continue
+        if key in ("lsim", "forced_response"):
+            loop = peers_mod.lsim_loop if key == "lsim" else peers_mod.forced_response_loop
+            fn: Callable[[], tuple[float, np.ndarray]] = functools.partial(loop, *m, W, w.tgrid, dt)
+        else:
+            fn = functools.partial(getattr(peers_mod, key), *m, nr, w.n_steps, dt, seed)
+        c[name] = _Contender(fn, peers_mod.HOW[key], noise)
     return c
 
 
@@ -212,8 +247,43 @@ def _load() -> str:
         return "n/a"
 
 
+def _peer_info(peers: tuple[str, ...]) -> dict[str, Any]:
+    """numba's and JAX's versions, threads and devices; None: not installed, "not used": no peer asked needs it."""
+    used = {_PEER_ROWS[k][2] for k in peers}
+    out: dict[str, Any] = {"numba": None, "jax": None}
+    if peers_mod.numba_available():
+        out["numba"] = "not used"
+        if "numba" in used:
+            import numba
+
+            out["numba"] = f"{numba.__version__}, {numba.get_num_threads()} threads"
+    if peers_mod.jax_available():
+        out["jax"] = "not used"
+        if "jax" in used:
+            import jax
+
+            from . import _jax_scan
+
+            out["jax"] = f"{jax.__version__}, {_jax_scan.devices()} CPU devices"
+    return out
+
+
+def _versions(info: dict[str, Any]) -> str:
+    return "; ".join(f"{k} {info.get(k) or 'not installed'}" for k in ("numba", "jax"))
+
+
+def _z(E: np.ndarray, ref: np.ndarray) -> float:
+    """The difference of the mean energies in standard errors (independent samples)."""
+    se = np.sqrt(np.var(E, ddof=1) / E.size + np.var(ref, ddof=1) / ref.size)
+    return float((np.mean(E) - np.mean(ref)) / se)
+
+
+def _rel(E: np.ndarray, ref: np.ndarray) -> float:
+    return float(np.max(np.abs(E[:ref.size] - ref) / np.abs(ref)))
+
+
 def run_w1(runs: int = 10_000, t_end: float = 10.0, dt: float = 1e-3, subsample: int = 20, seed: int = 0,
-           numpy_runs: int | None = 2000, peers: tuple[str, ...] = PEERS, repeats: int = 5,
+           numpy_runs: int | None = 2048, peers: tuple[str, ...] = PEERS, repeats: int = 5,
            roofline_sizes: tuple[int, ...] = (12, 24, 48, 96), progress: bool = False) -> BenchReport:
     """Time W1 on wingrs (1 thread and all threads) and on the peers, interleaved and repeated.
 
@@ -228,9 +298,11 @@ def run_w1(runs: int = 10_000, t_end: float = 10.0, dt: float = 1e-3, subsample:
     seed : int, optional
         Noise seed.
     numpy_runs : int, optional
-        Runs in the numpy and numba batches (default 2000; ``None``: ``runs``).
+        Runs in the numpy, numba and JAX batches (default 2048; ``None``: ``runs``); numba pads
+        them to whole groups of 32 runs and JAX to a multiple of its devices, and the padding
+        runs are timed and counted.
     peers : tuple of str, optional
-        Which peers to run, from :data:`PEERS` (numba only when it can be imported).
+        Which peers to run, from :data:`PEERS` (numba and JAX only when they can be imported).
     repeats : int, optional
         Rounds of all contenders (default 5).
     roofline_sizes : tuple of int, optional
@@ -241,16 +313,22 @@ def run_w1(runs: int = 10_000, t_end: float = 10.0, dt: float = 1e-3, subsample:
     Returns
     -------
     BenchReport
+        A peer that disagrees (energies off lsim's on the same noise by more than
+        :data:`SAME_NOISE_TOL`, or mean energy off the engine's by :data:`Z_TOL` standard
+        errors or more) is flagged in its row and warned about.
     """
     from .simulate import engine_info
 
     if repeats < 1 or runs < 1 or subsample < 1:
         raise ValueError("`repeats`, `runs` and `subsample` must be at least 1")
+    unknown = sorted(set(peers) - set(PEERS))
+    if unknown:
+        raise ValueError(f"unknown peers {unknown}; valid: {', '.join(PEERS)}")
     w = _w1(t_end, dt)
     sub = min(subsample, runs)
     nr = runs if numpy_runs is None else max(sub, min(numpy_runs, runs))
     info = {**engine_info(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "cores": os.cpu_count(),
-            "load_before": _load(), "numba": peers_mod.numba_available()}
+            "load_before": _load(), **_peer_info(peers)}
     rep = BenchReport(runs, t_end, dt, w.A.shape[0], repeats, info=info)
     W = peers_mod.noise_runs(sub, w.tgrid.size, dt, seed)
     contenders = _contenders(w, runs, nr, sub, dt, seed, peers, W)
@@ -258,123 +336,43 @@ def run_w1(runs: int = 10_000, t_end: float = 10.0, dt: float = 1e-3, subsample:
     per_run: dict[str, list[float]] = {k: [] for k in contenders}
     energies: dict[str, np.ndarray] = {}
     for r in range(repeats):
-        for name, (n, fn) in contenders.items():
-            el, E = fn()
-            per_run[name].append(el / n)
+        for name, con in contenders.items():
+            el, E = con.fn()
+            per_run[name].append(el / E.size)
             energies[name] = E
         if progress:
             _log.info("bench: repeat %d/%d done, load %s", r + 1, repeats, _load())
+    rep.info["load_after"] = _load()
     ref = energies.get("scipy.signal.lsim loop")
     if ref is None:
         _, ref = peers_mod.lsim_loop(w.A, w.B, w.C, w.D, W, w.tgrid, dt)
-    agree = {k: float(np.max(np.abs(E[:sub] - ref) / np.abs(ref))) for k, E in energies.items()
-             if not k.startswith("wingrs")}
-    own = float(np.max(np.abs(_wingrs_on(w, W, dt) - ref) / np.abs(ref)))
-    for name, (n, _) in contenders.items():
+    own = _rel(_wingrs_on(w, W, dt), ref)
+    engine = energies[wall]
+    for name, con in contenders.items():
+        E = energies[name]
+        if name.startswith("wingrs"):
+            rel, z = own, float("nan")
+        elif con.noise == "engine":
+            rel, z = _rel(E, ref), float("nan")
+        else:
+            rel, z = float("nan"), _z(E, engine)
+            if name.startswith("numba"):  # numba's normals are numpy's RandomState: the same noise for lsim
+                _, ref_own = peers_mod.lsim_loop(w.A, w.B, w.C, w.D, peers_mod.numba_noise(sub, w.tgrid.size, seed),
+                                                 w.tgrid, dt)
+                rel = _rel(E, ref_own)
+        agrees = not (rel >= SAME_NOISE_TOL or abs(z) >= Z_TOL)  # nan: not compared
+        if not agrees:
+            warnings.warn(f"wingrs bench: {name} disagrees (rel. energy difference from lsim {rel:.2e}, "
+                          f"mean energy {z:.2f} standard errors from the engine's)", RuntimeWarning, stacklevel=2)
         ratios = [a / b for a, b in zip(per_run[name], per_run[wall], strict=True)]
-        rep.rows.append(BenchRow(name, n, statistics.median(per_run[name]) * 1e3, statistics.median(ratios),
-                                 min(ratios), max(ratios), own if name.startswith("wingrs") else agree[name]))
+        rep.rows.append(BenchRow(name, int(E.size), statistics.median(per_run[name]) * 1e3,
+                                 statistics.median(ratios), min(ratios), max(ratios), rel, z, con.noise, con.how,
+                                 agrees))
     if roofline_sizes:
+        rep.info["roofline_load_before"] = _load()
         rep.matmul_gflops, rep.roofline = roofline_fresh(roofline_sizes, repeats=repeats, dt=dt, seed=seed)
-    rep.info["load_after"] = _load()
+        rep.info["roofline_load_after"] = _load()
     return rep
-
-
-def _stable_system(n: int, rng: np.random.Generator, p: int = 2, q: int = 2) -> StateSpace:
-    """A random stable system: eigenvalues of A in the left half plane, |lambda| of order 10."""
-    M = rng.standard_normal((n, n)) * (10.0 / np.sqrt(n))
-    A = M - (np.max(np.linalg.eigvals(M).real) + 1.0) * np.eye(n)
-    return StateSpace(A, rng.standard_normal((n, p)), rng.standard_normal((q, n)), np.zeros((q, p)))
-
-
-def _matmul_gflops(size: int = 1024) -> float:
-    a = np.random.default_rng(0).standard_normal((size, size))
-    b = a.T.copy()
-    a @ b
-    best = float("inf")
-    for _ in range(3):
-        t0 = time.perf_counter()
-        a @ b
-        best = min(best, time.perf_counter() - t0)
-    return 2.0 * size**3 / best / 1e9
-
-
-def roofline(sizes: tuple[int, ...] = (12, 24, 48, 96), repeats: int = 5, dt: float = 1e-3, steps: int = 1000,
-             work: float = 2e10, seed: int = 0) -> tuple[float, list[RooflineRow]]:
-    """The engine's useful GFLOP/s on random stable systems, and its fraction of a float64 matmul.
-
-    Parameters
-    ----------
-    sizes : tuple of int, optional
-        State dimensions.
-    repeats : int, optional
-        Rounds (matmul, then every size), the median and range reported.
-    dt : float, optional
-        Step.
-    steps : int, optional
-        Steps per run.
-    work : float, optional
-        Floating-point operations per engine call (sets the runs of each size; large enough
-        that the call's fixed analysis, O(n^3), is a small part of it).
-    seed : int, optional
-        Seed of the systems and the noise.
-
-    Returns
-    -------
-    (float, list of RooflineRow)
-        The median matmul GFLOP/s and one row per size.
-    """
-    rng = np.random.default_rng(seed)
-    p = q = 2
-    systems = {n: _stable_system(n, rng, p, q) for n in sizes}
-    flops = {n: 2.0 * (n + q) * (n + p) + 2.0 * q for n in sizes}
-    # whole passes of two 8-run groups on every thread, so no thread waits on a last short pass
-    unit = 16 * max(1, os.cpu_count() or 1)
-    nruns = {n: max(2 * unit, int(work / (flops[n] * steps)) // unit * unit) for n in sizes}
-    mm: list[float] = []
-    got: dict[int, list[float]] = {n: [] for n in sizes}
-    for _ in range(repeats):
-        mm.append(_matmul_gflops())
-        for n in sizes:
-            t0 = time.perf_counter()
-            simulate_summary(systems[n], t_end=steps * dt, dt=dt, runs=nruns[n], noise=WhiteNoise([1.0] * p),
-                             energy=list(range(q)), seed=seed, rule="rectangle")
-            got[n].append(nruns[n] * steps * flops[n] / (time.perf_counter() - t0) / 1e9)
-    rows = []
-    for n in sizes:
-        fr = [g / m for g, m in zip(got[n], mm, strict=True)]
-        rows.append(RooflineRow(n, nruns[n], steps, statistics.median(got[n]), statistics.median(fr), min(fr),
-                                max(fr)))
-    return statistics.median(mm), rows
-
-
-def roofline_fresh(sizes: tuple[int, ...] = (12, 24, 48, 96), repeats: int = 5, dt: float = 1e-3,
-                   steps: int = 1000, work: float = 2e10, seed: int = 0) -> tuple[float, list[RooflineRow]]:
-    """:func:`roofline` in a fresh process.
-
-    The peers of :func:`run_w1` leave thread pools behind (numba's, the BLAS's) that slow a
-    matrix product measured after them in the same process and would flatter the engine's
-    fraction; a fresh process measures the matmul and the engine under the same conditions.
-
-    Parameters
-    ----------
-    sizes, repeats, dt, steps, work, seed
-        As for :func:`roofline`.
-
-    Returns
-    -------
-    (float, list of RooflineRow)
-    """
-    code = (
-        "import json\n"
-        "from wingrs.bench import roofline\n"
-        f"mm, rows = roofline({tuple(int(n) for n in sizes)!r}, repeats={int(repeats)}, dt={float(dt)!r}, "
-        f"steps={int(steps)}, work={float(work)!r}, seed={int(seed)})\n"
-        "print(json.dumps([mm, [r.__dict__ for r in rows]]))\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    mm, rows = json.loads(out.strip().splitlines()[-1])
-    return float(mm), [RooflineRow(**r) for r in rows]
 
 
 def summary_peak_memory(runs: int = 100_000, t_end: float = 10.0, dt: float = 1e-3) -> dict[str, float]:

@@ -33,7 +33,12 @@ same process (two series, load average 1.1 and 4.1 on the 2-core AVX-512 machine
   one-step 5.5-5.8x.
 - Lanes: 32, one whole vector iteration of the lane loop as LLVM vectorises it on AVX-512 (8
   doubles, interleaved 4) and two on AVX2; at 8 and 16 lanes the loop falls into its scalar
-  remainder (RK4 14.8x and 13.3x where 32 lanes gave 3.0x), 64 lanes gave 3.4x.
+  remainder (RK4 14.8x and 13.3x where 32 lanes gave 3.0x), 64 lanes gave 3.4x. Compiled for
+  AVX2 (``NUMBA_CPU_NAME=haswell`` on the same machine, against the engine's AVX-512 path,
+  which cannot be forced to AVX2 here): RK4 3.7x at 32 lanes and 3.3x at 64, one-step 6.9x at
+  32 and 5.5x at 16 (load average 5: within the noise of each other); 16 ymm registers cannot
+  hold the 12 hoisted ``M[i, j]`` broadcasts and the accumulators, so AVX2 spills. 32 is kept
+  for both.
 - The one-step kernel's time is mostly numba's generator: drawing the normals alone took
   3.2x wingrs's whole run (about 28 ns per normal). Each run's normals are drawn with its own
   seed into a per-thread buffer ``(steps, p, LANES)`` before the group's time loop, since one

@@ -71,8 +71,8 @@ LAYERS: tuple[Layer, ...] = (
           "engine calls), `unsteady/` (lag states and turbulence), `model.py` (the report of any model), "
           "`thesis/` (the reproduction; `_forked` computes a part in a forked process and brings back its "
           "warnings); each computes first, then writes"),
-    Layer("commands", ("bench", "bench_peers", "_numba_rk4", "cli/", "__main__"),
-          "`wingrs bench` and its peers (numpy, numba, scipy, python-control); the command line, one module per "
+    Layer("commands", ("bench", "bench_peers", "bench_roofline", "_numba_kernels", "_jax_scan", "cli/", "__main__"),
+          "`wingrs bench` and its peers (numpy, numba, JAX, scipy, python-control) and its roofline; the command line, one module per "
           "subcommand"),
 )
 

@@ -23,7 +23,7 @@ LAYERS = {
     "stability": 2, "verdict": 2, "aero": 2,
     "models": 3,
     "closedloop": 4,
-    "simulate": 5, "metrics": 5,
+    "simulate": 5, "metrics": 5, "loop": 5,
     "design": 6,
     "analysis": 7, "sweep": 7,
     "thesis": 8,

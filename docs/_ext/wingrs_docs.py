@@ -60,6 +60,8 @@ API_MODULES = [
     ("wingrs.models", "Standard models with published answers: typical sections, the NLEVP wing."),
     ("wingrs.aero", "Unsteady aerodynamics (Theodorsen, rational-function fits, p-k and k methods) and gusts."),
     ("wingrs.design", "Least effort, the notch compensator and its circuit, the Nyquist array, LQG."),
+    ("wingrs.loop", "Aeroservoelastic loops: actuators, sensors, control surfaces, delays, sampled controllers, "
+                    "nonlinear elements, the fused system and its per-step program."),
     ("wingrs.analysis", "Closed-loop flutter and modal analysis."),
     ("wingrs.sweep", "Monte Carlo sweeps of designs x speeds on local cores or Dask."),
     ("wingrs.report", "The thesis reproduction and the report for any model."),

@@ -267,10 +267,13 @@ def time_grid(t_end: float, dt: float, *, max_memory: int | None = None) -> tupl
 # --- systems and signals ------------------------------------------------------------------
 
 def system(sys: Any, name: str = "sys") -> StateSpace:
-    """A wingrs StateSpace from a StateSpace, a ClosedLoop, or a python-control / scipy system."""
+    """A wingrs StateSpace from a StateSpace, a ClosedLoop, a linear LoopSystem, or a python-control / scipy system."""
     if isinstance(sys, StateSpace):
         return sys
-    ss = getattr(sys, "system", None)  # ClosedLoop and similar wrappers
+    if getattr(sys, "program", None) is not None:  # a wingrs.loop.LoopSystem with elements
+        raise InputError(f"`{name}` is a loop with elements, delays or a sampled controller: its per-step program "
+                         "does not run in the engine yet; simulate its linear loop (`loop.linear()`)")
+    ss = getattr(sys, "system", None)  # ClosedLoop, LoopSystem and similar wrappers
     if isinstance(ss, StateSpace):
         return ss
     if type(sys).__module__.startswith("control") and not hasattr(sys, "A"):

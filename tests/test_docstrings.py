@@ -14,7 +14,7 @@ MODULES = ["wingrs", "wingrs.design", "wingrs.analysis", "wingrs.metrics", "wing
            "wingrs.modelmeta",
            "wingrs.models", "wingrs.lags", "wingrs.modelforms", "wingrs.aero", "wingrs.aero.functions",
            "wingrs.aero.rfa", "wingrs.aero.frequency", "wingrs.aero.pk", "wingrs.aero.gust", "wingrs.models.gust",
-           "wingrs.models.section", "wingrs.loop", "wingrs.loop.program",
+           "wingrs.models.section", "wingrs.loop", "wingrs.loop.describing", "wingrs.loop.program",
            "wingrs.loop.builder", "wingrs.loop.digital", "wingrs.loop.plant", "wingrs.loop.sensor",
            "wingrs.loop.elements", "wingrs.loop.connect", "wingrs.loop.parts", "wingrs.loop.fused",
            "wingrs.loop.system"]

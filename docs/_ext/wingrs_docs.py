@@ -62,6 +62,8 @@ API_MODULES = [
     ("wingrs.design", "Least effort, the notch compensator and its circuit, the Nyquist array, LQG."),
     ("wingrs.loop", "Aeroservoelastic loops: actuators, sensors, control surfaces, delays, sampled controllers, "
                     "nonlinear elements, the fused system and its per-step program."),
+    ("wingrs.loop.describing", "Describing functions, harmonic-balance limit cycles, the level at which a loop "
+                               "first saturates."),
     ("wingrs.analysis", "Closed-loop flutter and modal analysis."),
     ("wingrs.sweep", "Monte Carlo sweeps of designs x speeds on local cores or Dask."),
     ("wingrs.report", "The thesis reproduction and the report for any model."),

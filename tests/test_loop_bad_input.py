@@ -101,6 +101,8 @@ def test_assemble_refuses_what_does_not_fit_naming_it():
         assemble(WING, 0.0, controller=K1, sensors=[Sensor.rate([1.0]), Sensor.displacement([1.0])])
     with pytest.raises(InputError, match="`sensors\\[0\\]` has 2 weights; the plant has 1 outputs"):
         assemble(WING, 0.0, controller=K1, sensors=[Sensor.rate([1.0, 2.0])])
+    with pytest.raises(InputError, match="measurement name 'commands' is also the name of"):
+        assemble(WING, 0.0, controller=K1, sensors=[Sensor.rate([1.0], name="commands")])
     with pytest.raises(InputError, match="`channels`: the plant has no input 'f\\[3\\]'"):
         assemble(WING, 0.0, controller=K1, channels=["f[3]"])
     with pytest.raises(InputError, match="`disturbance` must be 'output' or 'force'"):

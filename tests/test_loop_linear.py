@@ -97,8 +97,9 @@ def test_with_elements_f_is_the_linear_loop_plus_held_inputs(designs):
     assert F.inputs[:nw] == lin.inputs and F.inputs[nw:] == ["h[0]", "h[1]"]
     assert [n for lk in loop.links for _, n in lk.chain] == ["u[0]:rate limit", "f[0]:saturation", "f[1]:saturation"]
     rows = [F.outputs.index(o) for o in lin.outputs]
-    assert rel(F.A, lin.A) <= 1e-12 and rel(F.B[:, :nw], lin.B) <= 1e-12
-    assert rel(F.C[rows], lin.C) <= 1e-12 and rel(F.D[rows][:, :nw], lin.D) <= 1e-12
+    # the w part of F is the linear loop bit for bit (the same connections, solved the same way)
+    assert np.array_equal(F.A, lin.A) and np.array_equal(F.B[:, :nw], lin.B)
+    assert np.array_equal(F.C[rows], lin.C) and np.array_equal(F.D[rows][:, :nw], lin.D)
     # a correction on f[i] adds to the plant input: its column of B is the plant's force column
     Bp = designs["model"].state_space(20.0, reduced=True).B
     for j, ch in enumerate(["f[0]", "f[1]"]):

@@ -240,9 +240,9 @@ def _place(elements: Any, p: Parts) -> dict[Point, list[tuple[Element, str]]]:
         keys[f"u[{i}]"] = [("u", i)]
         keys[p.channels[i]] = [("p", i)]
     for j, name in enumerate(p.measurements):
-        if name in keys and name not in GROUPS:
-            raise InputError(f"the measurement name {name!r} is also the name of a command or channel; rename the "
-                             "sensor")
+        if name in keys:
+            raise InputError(f"the measurement name {name!r} is also the name of a command, a channel or a group of "
+                             f"signals ({', '.join(GROUPS)}); rename the sensor")
         keys[name] = [("y", j)]
     placed: dict[Point, list[tuple[Element, str]]] = {}
     items = {} if elements is None else elements

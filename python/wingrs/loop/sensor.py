@@ -104,6 +104,17 @@ class Sensor(ValueEquality):
     filter : (int, float), optional
         Anti-alias Butterworth filter ``(order, cutoff_hz)``.
 
+    Attributes
+    ----------
+    Sq, Sv, Sa : ndarray or None
+        The weights given (read-only).
+    name : str or None
+        The name given.
+    noise : float or None
+        Standard deviation of the noise channel.
+    filter : (int, float) or None
+        The anti-alias filter.
+
     Examples
     --------
     >>> from wingrs.loop import Sensor
@@ -147,7 +158,7 @@ class Sensor(ValueEquality):
 
     @classmethod
     def displacement(cls, weights: Any, **kwargs: Any) -> Sensor:
-        """A displacement sensor ``y = w . q``.
+        """A displacement sensor ``y = w @ q``.
 
         Parameters
         ----------
@@ -164,7 +175,7 @@ class Sensor(ValueEquality):
 
     @classmethod
     def rate(cls, weights: Any, **kwargs: Any) -> Sensor:
-        """A rate gyro (or velocity sensor) ``y = w . q'``.
+        """A rate gyro (or velocity sensor) ``y = w @ q'``.
 
         Parameters
         ----------
@@ -181,7 +192,7 @@ class Sensor(ValueEquality):
 
     @classmethod
     def accelerometer(cls, weights: Any, **kwargs: Any) -> Sensor:
-        """An accelerometer ``y = w . q''`` (with the plant's feedthrough).
+        """An accelerometer ``y = w @ q''`` (with the plant's feedthrough).
 
         Parameters
         ----------

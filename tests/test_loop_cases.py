@@ -8,11 +8,18 @@ matrix). ``assemble``'s loop is run by the reference interpreter (``loop_referen
 reads F and the program's plain data. The two agree to 1e-9 relative per run. Any realisation of
 the same transfer function gives the same RK4 output sequence (the one-step map is a polynomial
 in ``A``), so the hand-built realisations need not be the library's.
+
+The cases are a registry, :data:`CASES`: ``CASES[name]()`` gives the assembled loop, its hand-built
+twin (one run's ``w`` -> observed outputs and record counts), the outputs compared and the noise,
+so the engine's per-step program can be checked against the same hand-built loops.
 """
 
 from __future__ import annotations
 
+import functools
 import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import loop_reference as ref
 import numpy as np
@@ -31,11 +38,28 @@ TOL = 1e-9
 NOISE = {"delta[0]": 1.0, "delta[1]": 1.0}  # the report's disturbance: std 1 (1 %), held 10 ms
 
 
-@pytest.fixture(scope="module")
+@functools.lru_cache(maxsize=1)
 def thesis():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", wingrs.DesignWarning)
         return cases.thesis_cases()
+
+
+@dataclass
+class Case:
+    """An assembled loop and its hand-built twin."""
+
+    loop: wingrs.loop.LoopSystem
+    hand: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]  # one run's w -> (z of ``outputs``, record counts)
+    outputs: list[str]
+    noise: dict[str, float]
+    seed: int
+    hold: float = 0.01
+    acts: bool = True  # every record is active in run 0
+
+    def w(self, runs: int = 3, t_end: float = T_END) -> np.ndarray:
+        """The engine's noise for every w input, (n_w, runs, T)."""
+        return ref.noise(self.loop, self.noise, t_end=t_end, runs=runs, seed=self.seed, hold=self.hold)
 
 
 # --- hand-built pieces ------------------------------------------------------------------------
@@ -62,14 +86,6 @@ def reduced_plant(wing: wingrs.WingModel, v: float):
         C[:, 4 * j] = N0[:, j]
         C[:, 4 * j + 1] = N1[:, j]
     return A, B, C
-
-
-def full_plant(wing: wingrs.WingModel, v: float):
-    """The second-order form x = [q; q']: A0 q'' + (A1 + v B) q' + (A2 + v^2 C) q = f."""
-    m = wing.size
-    A0i = np.linalg.inv(wing.A0)
-    A = np.block([[np.zeros((m, m)), np.eye(m)], [-A0i @ (wing.A2 + v * v * wing.C), -A0i @ (wing.A1 + v * wing.B)]])
-    return A, np.vstack([np.zeros((m, m)), A0i]), np.hstack([np.eye(m), np.zeros((m, m))])
 
 
 def companion(num, den):
@@ -116,12 +132,11 @@ def compare(loop, w, hand, outputs, runs):
 
 # --- the thesis loops with the force limit ------------------------------------------------------
 
-@pytest.mark.parametrize("v", [20.0, 60.0])
-@pytest.mark.parametrize("design", ["least effort", "Nyquist array"])
-def test_thesis_loop_with_the_force_limit(thesis, design, v):
-    d = thesis.ch5 if design == "least effort" else thesis.na
-    loop = assemble(thesis.model, v, controller=d, reduced=True, dt=DT, elements={"forces": Saturation(100.0)})
-    Ap, Bp, Cp = reduced_plant(thesis.model, v)
+def thesis_case(design: str, v: float) -> Case:
+    th = thesis()
+    d = th.ch5 if design == "least effort" else th.na
+    loop = assemble(th.model, v, controller=d, reduced=True, dt=DT, elements={"forces": Saturation(100.0)})
+    Ap, Bp, Cp = reduced_plant(th.model, v)
     ctrl = d.controller()
     Kr, Ky = ctrl.Kr, ctrl.Ky
     if design == "least effort":
@@ -156,8 +171,7 @@ def test_thesis_loop_with_the_force_limit(thesis, design, v):
 
         return hand_run(A, Bw, Bh, Cz, Dzw, Dzh, w, logic, 2), count
 
-    w = ref.noise(loop, NOISE, t_end=T_END, runs=3, seed=24, hold=0.01)
-    compare(loop, w, hand, ["y[0]", "y[1]", "u[0]", "u[1]", "f[0]", "f[1]"], 3)
+    return Case(loop, hand, ["y[0]", "y[1]", "u[0]", "u[1]", "f[0]", "f[1]"], NOISE, seed=24)
 
 
 # --- a 3-DOF user wing: flap, second-order actuator with limits, accelerometers with noise --------
@@ -166,7 +180,7 @@ FLAP = {"E0": [[0.05], [0.02], [-0.01]], "E1": [[0.1], [0.0], [0.05]], "E2": [[0
         "EB": [[0.3], [0.1], [-0.2]], "EC": [[1.5], [-0.5], [0.8]], "names": ["flap"]}
 
 
-def test_user_wing_with_actuator_limits_and_accelerometers():
+def user_wing_case() -> Case:
     wing = random_wing(3, 21)
     v, W, Z, P, R = 12.0, 60.0, 0.6, 0.05, 0.8
     act = Actuator(2, bandwidth=W, damping=Z, position_limit=P, rate_limit=R)
@@ -224,21 +238,19 @@ def test_user_wing_with_actuator_limits_and_accelerometers():
 
         return hand_run(A, Bw, Bh, Cz, Dzw, Dzh, w, logic, 1), count
 
-    w = ref.noise(loop, {"delta[0]": 20.0, "delta[1]": 20.0, "delta[2]": 20.0, **loop.noise_std}, t_end=T_END,
-                  runs=3, seed=5, hold=0.01)
-    compare(loop, w, hand, ["a0", "a1", "a2", "u[0]", "flap"], 3)
-    got = ref.run(loop, w[:, 0])
-    assert got.count[0] > 0 and got.count[1] > 0  # both limits act in this case
+    return Case(loop, hand, ["a0", "a1", "a2", "u[0]", "flap"],
+                {"delta[0]": 20.0, "delta[1]": 20.0, "delta[2]": 20.0, **loop.noise_std}, seed=5)
 
 
 # --- a transport delay of 3 samples ------------------------------------------------------------
 
-def test_delay_of_three_samples_on_the_measurements(thesis):
+def delay_case() -> Case:
     v = 20.0
-    d = thesis.na
-    loop = assemble(thesis.model, v, controller=d, reduced=True, dt=DT,
+    th = thesis()
+    d = th.na
+    loop = assemble(th.model, v, controller=d, reduced=True, dt=DT,
                     elements={"measurements": TransportDelay(3 * DT), "forces": Saturation(100.0)})
-    Ap, Bp, Cp = reduced_plant(thesis.model, v)
+    Ap, Bp, Cp = reduced_plant(th.model, v)
     Kr, Ky = d.controller().Kr, d.controller().Ky
     # F is open at the delays: u = Kr r - Ky hd (hd: the delayed measurements); f = u + hs (saturation correction);
     # h = [hs0, hs1, hd0, hd1] (the command links come first)
@@ -264,16 +276,14 @@ def test_delay_of_three_samples_on_the_measurements(thesis):
 
         return hand_run(Ap, Bw, Bh, Cz, Dzw, Dzh, w, logic, 4), count
 
-    w = ref.noise(loop, NOISE, t_end=T_END, runs=3, seed=3, hold=0.01)
-    compare(loop, w, hand, ["y[0]", "y[1]", "u[0]", "u[1]", "f[0]", "f[1]"], 3)
+    return Case(loop, hand, ["y[0]", "y[1]", "u[0]", "u[1]", "f[0]", "f[1]"], NOISE, seed=3)
 
 
 # --- a controller at 200 Hz inside a 1 kHz engine step -------------------------------------------
 
-@pytest.mark.parametrize("method, delay", [("zoh", 1), ("tustin", 0)])
-def test_sampled_controller_at_200_hz(thesis, method, delay):
+def sampled_case(method: str, delay: int) -> Case:
     v = 20.0
-    wing = thesis.model
+    wing = thesis().model
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", wingrs.DesignWarning)
         lq = lqg_design(wing.state_space(v, reduced=True), 1e4, model=wing, v=v, reduced=True)
@@ -314,6 +324,26 @@ def test_sampled_controller_at_200_hz(thesis, method, delay):
 
         return hand_run(Ap, Bw, Bh, Cz, Dzw, Dzh, w, logic, 4), count
 
-    w = ref.noise(loop, NOISE, t_end=T_END, runs=3, seed=11, hold=0.01)
-    compare(loop, w, hand, ["y[0]", "y[1]", "u[0]", "u[1]", "f[0]", "f[1]"], 3)
-    assert np.all(ref.run(loop, w[:, 0]).count > 0)
+    return Case(loop, hand, ["y[0]", "y[1]", "u[0]", "u[1]", "f[0]", "f[1]"], NOISE, seed=11)
+
+
+#: The judged loops: name -> a function building the Case.
+CASES: dict[str, Callable[[], Case]] = {
+    "thesis least effort, force limit, 20 m/s": lambda: thesis_case("least effort", 20.0),
+    "thesis least effort, force limit, 60 m/s": lambda: thesis_case("least effort", 60.0),
+    "thesis Nyquist array, force limit, 20 m/s": lambda: thesis_case("Nyquist array", 20.0),
+    "thesis Nyquist array, force limit, 60 m/s": lambda: thesis_case("Nyquist array", 60.0),
+    "3-DOF wing, flap, second-order actuator with limits, accelerometers": user_wing_case,
+    "delay of 3 samples": delay_case,
+    "controller at 200 Hz in a 1 kHz step, ZOH, 1 sample of delay": lambda: sampled_case("zoh", 1),
+    "controller at 200 Hz in a 1 kHz step, Tustin": lambda: sampled_case("tustin", 0),
+}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_assemble_and_its_program_equal_the_hand_built_loop(name):
+    case = CASES[name]()
+    w = case.w()
+    compare(case.loop, w, case.hand, case.outputs, w.shape[1])
+    if case.acts:
+        assert np.all(ref.run(case.loop, w[:, 0]).count > 0)  # every limit acts in these runs

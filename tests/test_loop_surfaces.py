@@ -144,3 +144,36 @@ def test_surface_checks_name_the_surface(wing):
         assemble(wing, V, controller=open_loop_controller(), surfaces={**FLAP, "lags": [(np.ones((3, 1)), 0.3)]})
     with pytest.raises(InputError, match="E1.*must have shape \\(3, 1\\)"):
         assemble(wing, V, controller=open_loop_controller(), surfaces={**FLAP, "E1": np.ones((2, 1))})
+
+
+def test_non_square_sampled_loop_holds_its_command_between_samples(wing):
+    import loop_reference as ref
+    from scipy.signal import cont2discrete
+
+    from wingrs.loop import SampledController
+
+    act = Actuator(2, bandwidth=W, damping=Z, rate_limit=2.0)
+    K = wingrs.StateSpace([[-20.0]], [[0.0, 1.0, -0.5, 0.2]], [[30.0]], [[0.1, 0.0, 0.0, 0.0]],
+                          inputs=["r", "a0", "a1", "a2"], outputs=["u"])
+    loop = assemble(wing, V, controller=SampledController(K, rate_hz=200.0), surfaces=FLAP, actuators=act,
+                    sensors=[Sensor.accelerometer(np.eye(3)[i], name=f"a{i}", filter=(2, 80.0)) for i in range(3)],
+                    dt=1e-3)
+    n = 200
+    w = np.zeros((loop.n_w, n + 1))
+    w[loop.inputs.index("r")] = 0.5
+    run = ref.run(loop, w)
+    u = run.z[loop.outputs.index("u[0]")]
+    assert np.all(u[:200].reshape(40, 5) == u[:200:5, None])  # held for the 5 steps of a sample
+    # at the samples: the ZOH-discretised law on the sampled reference and filtered accelerometers
+    Ad, Bd, Cd, Dd, _ = cont2discrete((K.A, K.B, K.C, K.D), 1 / 200.0)
+    acc = [loop.outputs.index(f"a{i}") for i in range(3)]
+    xd = np.zeros(1)
+    for k in range(0, n + 1, 5):
+        uin = np.concatenate([[0.5], run.z[acc, k]])  # the filtered accelerometers have no feedthrough
+        assert u[k] == pytest.approx((Cd @ xd + Dd @ uin)[0], rel=1e-12, abs=1e-14)
+        xd = Ad @ xd + Bd @ uin
+    assert loop.records == ("flap:actuator rate",)
+    assert np.allclose(np.sort_complex(loop.linear().system.poles()),
+                       np.sort_complex(assemble(wing, V, controller=K, surfaces=FLAP, actuators=act, sensors=[
+                           Sensor.accelerometer(np.eye(3)[i], name=f"a{i}", filter=(2, 80.0)) for i in range(3)],
+                           dt=1e-3).linear().system.poles()), rtol=1e-9)

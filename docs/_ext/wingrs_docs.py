@@ -64,6 +64,10 @@ API_MODULES = [
                       "LQG, static gains."),
     ("wingrs.design.registry", "The registry of design methods the command line, sweeps and reports read."),
     ("wingrs.analysis", "Closed-loop flutter (fixed and scheduled), modes, disk margins, state matrices vs speed."),
+    ("wingrs.loop", "Aeroservoelastic loops: actuators, sensors, control surfaces, delays, sampled controllers, "
+                    "nonlinear elements, the fused system and its per-step program."),
+    ("wingrs.loop.describing", "Describing functions, harmonic-balance limit cycles, the level at which a loop "
+                               "first saturates."),
     ("wingrs.sweep", "Monte Carlo sweeps of designs x speeds on local cores or Dask."),
     ("wingrs.report", "The thesis reproduction and the report for any model."),
     ("wingrs.thesis", "The thesis as one case: its wing, printed numbers, errata and designs."),

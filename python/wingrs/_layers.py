@@ -49,8 +49,10 @@ LAYERS: tuple[Layer, ...] = (
           "and gust loads (`gust_loads`)"),
     Layer("cases", ("models/",),
           "standard models with published answers (typical sections, the NLEVP wing), each citing its source"),
-    Layer("closed loops", ("closedloop",),
-          "controllers, the closed-loop state space and its steady-state disturbance suppression"),
+    Layer("closed loops", ("closedloop", "loop/"),
+          "controllers, the closed-loop state space and its steady-state disturbance suppression; aeroservoelastic "
+          "loops (`loop/`: actuators, sensors, delays, sampled controllers, nonlinear elements; one fused system and "
+          "the per-step program the engine runs)"),
     Layer("simulation", ("simulate/", "metrics"),
           "the engine boundary (`_spec`: argument checks and the grid rule; `_drive`: the `EngineSpec`), noise, "
           "results, time responses; step-response metrics"),
@@ -86,8 +88,6 @@ PLANNED: dict[str, tuple[str, str]] = {
     "modal/": ("aerodynamics", "modal models: generalised mass, damping and stiffness with tabulated forces "
                                "Q(ik, Mach), their readers (npz, CSV, TOML, NASTRAN OP4), interpolation, the RFA "
                                "fit to a `WingModel`"),
-    "loop/": ("closed loops", "loop elements (saturation, rate limit, dead zone, quantiser; actuators, sensors, "
-                              "sampled controllers, delays) and the loop value the engine runs"),
 }
 
 #: Layers inside a unit, lowest first: unit -> its parts (the next name of a module's path) per sub-layer.

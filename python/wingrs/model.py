@@ -11,7 +11,7 @@ leading block of the inverse of the lag pencil with lags (both exact polynomial 
 Holds: :class:`WingModel` (matrices, the names and units that describe them, its
 evaluations and stability scans, pickling and file I/O through ``modelfile``).
 May import: ``_core``, ``_validation``, ``errors``, ``poly``, ``lti``, ``stability``, ``modelfile``,
-``modelmeta``, ``lags``, ``modelforms``, ``gustinput``.
+``modelmeta``, ``lags``, ``modelforms``, ``gustinput``, ``surfaces``.
 """
 
 from __future__ import annotations
@@ -23,13 +23,15 @@ from typing import Any
 import numpy as np
 
 from . import _core, modelfile
-from ._validation import MAX_DOF, as_square, as_square_or_zero
+from ._validation import MAX_DOF, as_speed, as_square, as_square_or_zero
 from .errors import InputError
 from .gustinput import GustInput, as_gust, gust_to_dict
 from .lags import AeroLag, as_lags, lag_to_dict
+from .lti import _points
 from .modelforms import ModelForms
 from .modelmeta import describe
 from .stability import OpenLoopAnalysis, PoleSweep, StabilityBoundary, StabilityScans
+from .surfaces import ControlSurfaces, as_control_surfaces, surfaces_to_dicts
 
 __all__ = ["WingModel", "StabilityBoundary", "PoleSweep", "OpenLoopAnalysis"]
 
@@ -81,6 +83,10 @@ class WingModel(ModelForms, StabilityScans):
         the turbulence (``sigma_w``, ``L_w``) to study them in (see :mod:`wingrs.gustinput`; a
         mapping has the fields of a model file's ``[gust]`` table). Kussner's ``Psi`` needs
         ``reference_length``.
+    control_surfaces : ControlSurfaces or list of mapping, optional
+        Control-surface inputs ``d``: ``M(s, v) q = f + E(s, v) d`` (see :mod:`wingrs.surfaces`;
+        a mapping per surface with ``name``, ``unit`` and the columns ``E0``, ``E1``, ``EB``, ``E2``,
+        ``EC`` and ``lags``, the fields of a model file's ``[[control_surfaces]]``).
 
     Notes
     -----
@@ -99,7 +105,7 @@ class WingModel(ModelForms, StabilityScans):
     def __init__(self, A0: Any, A1: Any, A2: Any, B: Any = 0, C: Any = 0, *, name: str = "wing",
                  dofs: Any = None, inputs: Any = None, outputs: Any = None, units: Any = None,
                  design_speed: Any = None, speed_range: Any = None, notes: str = "", lags: Any = None,
-                 reference_length: Any = None, gust: Any = None) -> None:
+                 reference_length: Any = None, gust: Any = None, control_surfaces: Any = None) -> None:
         a0 = as_square(A0, "A0")
         m = a0.shape[0]
         if m > MAX_DOF:
@@ -115,6 +121,7 @@ class WingModel(ModelForms, StabilityScans):
         self._mats = mats
         self._lags, self._ref = as_lags(lags, m, reference_length)
         self._gust = as_gust(gust, m, self._ref)
+        self._surfaces = as_control_surfaces(control_surfaces, m, self._lags, self._ref)
         core_lags = [(lag.E, lag.F, lag.beta) for lag in self._lags]
         self._core = _core.CoreWingModel(mats["A0"], mats["A1"], mats["A2"], mats["B"], mats["C"], core_lags,
                                          1.0 if self._ref is None else self._ref)
@@ -186,6 +193,52 @@ class WingModel(ModelForms, StabilityScans):
         return self._gust
 
     @property
+    def control_surfaces(self) -> ControlSurfaces | None:
+        """The control-surface inputs (None when the model has none); see :mod:`wingrs.surfaces`."""
+        return self._surfaces
+
+    def surface_matrix(self, s: Any, v: float) -> np.ndarray:
+        """``E(s, v)``: the generalised force per unit deflection of each control surface.
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            Points (1-D).
+        v : float
+            Air speed (>= 0).
+
+        Returns
+        -------
+        ndarray of complex, shape (len(s), m, c)
+            Column ``i`` is surface ``i`` (:attr:`control_surfaces` ``.names``).
+        """
+        cs = self._require_surfaces()
+        return cs.evaluate(_points(s), as_speed(v))
+
+    def surface_transfer(self, s: Any, v: float) -> np.ndarray:
+        """``G(s, v) E(s, v)``: the deflections ``q`` per unit deflection of each surface.
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            Points (1-D).
+        v : float
+            Air speed (>= 0).
+
+        Returns
+        -------
+        ndarray of complex, shape (len(s), m, c)
+        """
+        E = self.surface_matrix(s, v)
+        return np.asarray(self.transfer_at(s, v) @ E)
+
+    def _require_surfaces(self) -> ControlSurfaces:
+        if self._surfaces is None:
+            raise InputError("this model has no control surfaces (give `control_surfaces`, or a "
+                             "[[control_surfaces]] table in its model file)")
+        return self._surfaces
+
+    @property
     def n_states(self) -> int:
         """States of the first-order form: ``2m`` plus the lag states."""
         return int(self._core.n_states)
@@ -193,7 +246,8 @@ class WingModel(ModelForms, StabilityScans):
     def __repr__(self) -> str:
         lag = f", lags={len(self._lags)}" if self._lags else ""
         gust = ", gust" if self._gust is not None else ""
-        return f"WingModel(m={self.size}{lag}{gust}, name={self.name!r})"
+        cs = f", control_surfaces={len(self._surfaces.names)}" if self._surfaces is not None else ""
+        return f"WingModel(m={self.size}{lag}{gust}{cs}, name={self.name!r})"
 
     # -- equality, hashing, pickling -------------------------------------------------------------
 
@@ -202,7 +256,7 @@ class WingModel(ModelForms, StabilityScans):
         meta["units"] = tuple(sorted(meta["units"].items()))
         for k in ("dofs", "inputs", "outputs"):
             meta[k] = tuple(meta[k])
-        return (*(meta[k] for k in sorted(meta)), self._ref, self._lags, self._gust)
+        return (*(meta[k] for k in sorted(meta)), self._ref, self._lags, self._gust, self._surfaces)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, WingModel):
@@ -254,6 +308,8 @@ class WingModel(ModelForms, StabilityScans):
             out["lags"] = [lag_to_dict(lag, plain) for lag in self._lags]
         if self._gust is not None:
             out["gust"] = gust_to_dict(self._gust, plain)
+        if self._surfaces is not None:
+            out["control_surfaces"] = surfaces_to_dicts(self._surfaces, plain)
         return out
 
     @classmethod

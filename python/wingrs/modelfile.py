@@ -109,7 +109,7 @@ META_FIELDS = ("name", "notes", "dofs", "inputs", "outputs", "design_speed", "sp
 FORMAT_VERSION = 1
 #: Largest model file read (a 16 x 16 model written in full takes about 40 kB).
 MAX_FILE_BYTES = 1 << 20
-_TOP_LEVEL = {"version", "matrices", "reference_length", "lags", "gust", *META_FIELDS}
+_TOP_LEVEL = {"version", "matrices", "reference_length", "lags", "gust", "control_surfaces", *META_FIELDS}
 _LAG_MATRICES = ("D", "E", "F")
 _GUST_MEMBER = "gust_force"
 
@@ -242,6 +242,8 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
             raise InputError(f"`{prefix}gust` must be a table ([gust] in TOML) with force, sigma_w and L_w; "
                              f"got {_show(data['gust'])}")
         kwargs["gust"] = data["gust"]
+    if "control_surfaces" in data:  # checked field by field by wingrs.surfaces.as_control_surfaces
+        kwargs["control_surfaces"] = data["control_surfaces"]
     return kwargs, given
 
 
@@ -437,6 +439,8 @@ def write(path: str | os.PathLike[str], data: Mapping[str, Any], *, header: str 
             if data.get("gust") is not None:
                 meta["gust"] = {k: v for k, v in data["gust"].items() if k != "force"}
                 members[_GUST_MEMBER] = np.asarray(data["gust"]["force"], dtype=float)
+            if data.get("control_surfaces"):  # in the JSON metadata (floats written exactly)
+                meta["control_surfaces"] = [_plain(item) for item in data["control_surfaces"]]
             members["meta"] = np.array(json.dumps(meta))
             with open(p, "wb") as fh:
                 np.savez(fh, **members)
@@ -486,7 +490,30 @@ def to_toml(data: Mapping[str, Any], header: str = "") -> str:
         lines += [f"{k} = {toml_matrix(lag[k], zero=False)}" for k in _LAG_MATRICES if k in lag]
     if data.get("gust") is not None:
         lines += _toml_gust(data["gust"])
+    for item in data.get("control_surfaces") or ():
+        lines += _toml_surface(item)
     return "\n".join(lines) + "\n"
+
+
+def _plain(item: Mapping[str, Any]) -> dict[str, Any]:
+    """A control-surface table with its columns as lists of floats."""
+    return {k: (v if k in ("name", "unit") else
+                [np.asarray(x, dtype=float).tolist() for x in v] if k == "lags"
+                else np.asarray(v, dtype=float).tolist())
+            for k, v in item.items()}
+
+
+def _toml_surface(item: Mapping[str, Any]) -> list[str]:
+    """The ``[[control_surfaces]]`` table of one surface (columns: m entries, one per degree of freedom)."""
+    def vec(v: Any) -> str:
+        return "[" + ", ".join(toml_float(x) for x in np.asarray(v, dtype=float).ravel()) + "]"
+    lines = ["", "# control surface: force E(s, v) d = -(E0 s^2 + (E1 + v EB) s + (E2 + v^2 EC)"
+             " + sum_j v^2 lags[j] s / (s + beta_j v / b)) d", "[[control_surfaces]]",
+             f"name = {toml_str(str(item['name']))}", f"unit = {toml_str(str(item.get('unit', 'rad')))}"]
+    lines += [f"{k} = {vec(item[k])}" for k in ("E0", "E1", "EB", "E2", "EC") if k in item]
+    if item.get("lags"):
+        lines.append("lags = [" + ", ".join(vec(x) for x in item["lags"]) + "]")
+    return lines
 
 
 def _toml_gust(gust: Mapping[str, Any]) -> list[str]:

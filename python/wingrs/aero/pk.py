@@ -274,10 +274,14 @@ def _refine(pk: _PK, lo: float, hi: float, plo: complex, phi: complex, tol: floa
                                    "flutter speed; give finer `velocities` or a larger `max_iter`")
         return p
 
-    if not (root(lo).real <= tol * abs(plo) < root(hi).real):
+    p_lo = root(lo)
+    if not (p_lo.real <= tol * abs(plo) < root(hi).real):
         raise ConvergenceError(f"the p-k root between v = {lo:.10g} and {hi:.10g} does not cross the axis "
                                "continuously (modes too close); give finer `velocities`")
-    vf = float(brentq(lambda v: root(v).real, lo, hi, xtol=1e-13 * hi, rtol=1e-15, maxiter=200))
+    # a root on the axis within the tolerance (Re p in (0, tol |p|]) is stable: Brent then finds Re p = tol |p|
+    shift = 0.0 if p_lo.real <= 0.0 else tol
+    vf = float(brentq(lambda v: (lambda p: p.real - shift * abs(p))(root(v)), lo, hi, xtol=1e-13 * hi, rtol=1e-15,
+                      maxiter=200))
     return vf, root(vf)
 
 

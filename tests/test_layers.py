@@ -21,7 +21,7 @@ LAYERS = {
     "poly": 1, "lti": 1,
     "model": 2, "modelfile": 2, "modeltoml": 2, "modelforms": 2, "modelmeta": 2, "gustinput": 2, "lags": 2,
     "stability": 2, "verdict": 2, "aero": 2, "surfaces": 2,
-    "models": 3,
+    "models": 3, "modal": 3, "loader": 3,
     "closedloop": 4,
     "simulate": 5, "metrics": 5,
     "design": 6,

@@ -5,6 +5,7 @@ The numerics run in a Rust core (``wingrs._core``); this package is the public A
 
 from __future__ import annotations
 
+from . import loader as _loader  # noqa: E402,F401  (registers the [beam] and [modal] model-file kinds)
 from ._core import __version__
 from .analysis import closed_loop_flutter
 from .closedloop import (
@@ -54,12 +55,14 @@ from .simulate import (
     step_response,
     time_grid,
 )
+from .surfaces import ControlSurfaces
 from .sweep import sweep
 
 __all__ = [
     "__version__",
     "WingModel",
     "GustInput",
+    "ControlSurfaces",
     "StabilityBoundary",
     "PoleSweep",
     "OpenLoopAnalysis",
@@ -108,7 +111,7 @@ __all__ = [
     "closed_loop_flutter",
 ]
 
-_SUBMODULES = ("thesis", "design", "analysis", "report", "aero", "models")
+_SUBMODULES = ("thesis", "design", "analysis", "report", "aero", "models", "modal", "loader")
 
 
 def __getattr__(name: str) -> object:

@@ -32,6 +32,7 @@ __all__ = [
     "MAX_DOF",
     "memory_limit",
     "check_memory",
+    "checked_file",
 ]
 
 #: Largest number of degrees of freedom m of a wing model. The determinant and adjugate of
@@ -252,3 +253,18 @@ def check_memory(nbytes: float, what: str) -> None:
             f"{what} needs {nbytes / 2**20:.1f} MiB, above the limit of {limit / 2**20:.1f} MiB; "
             "ask for fewer points, or raise the limit with the environment variable WINGRS_MAX_MEMORY (bytes)"
         )
+
+
+def checked_file(path: Any, what: str, limit: int) -> int:
+    """The size of a readable regular file of at most ``limit`` bytes; else InputError naming it as ``what``."""
+    try:
+        if os.path.isdir(path):
+            raise InputError(f"{path}: is a directory, not {what}")
+        size = os.stat(path).st_size
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such {what}") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    if size > limit:
+        raise InputError(f"{path}: the file is {size} bytes; at most {limit} are read")
+    return int(size)

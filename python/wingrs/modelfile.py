@@ -58,6 +58,19 @@ A vertical-gust input (optional; see :mod:`wingrs.gustinput`), the loads
 
 In an ``.npz`` archive ``force`` is the member ``gust_force`` and ``meta`` holds the other fields
 as ``gust = {"sigma_w": ..., "L_w": ..., ...}``.
+
+Control surfaces (optional; see :mod:`wingrs.surfaces`), one table per surface with m entries per
+column (in an ``.npz`` archive they are in ``meta`` as ``control_surfaces = [...]``)::
+
+    [[control_surfaces]]
+    name = "aileron"
+    unit = "rad"
+    E0 = [...]                       # times d''; likewise E1 (d'), EB (v d'), E2 (d), EC (v^2 d)
+    lags = [[...], [...]]            # one column per lag term (times v^2 s / (s + beta v / b))
+
+Other kinds of model file: a file whose data has a registered top-level table instead of
+``matrices`` (``[beam]``, ``[modal]``; :func:`register_kind`, done by :mod:`wingrs.loader`) is turned
+into this schema by that kind's function, so ``WingModel.from_file`` reads it too.
 """
 
 from __future__ import annotations
@@ -67,7 +80,7 @@ import json
 import os
 import sys
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -93,6 +106,8 @@ __all__ = [
     "write",
     "to_toml",
     "located",
+    "register_kind",
+    "expand_kind",
 ]
 
 #: Canonical matrix names, in the order of ``M(s, v) = A0 s^2 + (A1 + v B) s + (A2 + v^2 C)``.
@@ -112,6 +127,47 @@ MAX_FILE_BYTES = 1 << 20
 _TOP_LEVEL = {"version", "matrices", "reference_length", "lags", "gust", "control_surfaces", *META_FIELDS}
 _LAG_MATRICES = ("D", "E", "F")
 _GUST_MEMBER = "gust_force"
+
+
+#: Model-file kinds beyond the matrices: a top-level table name -> the function that turns the file's
+#: data (and the folder it was read from, None for a dict) into this module's schema.
+_KINDS: dict[str, Callable[[Mapping[str, Any], Path | None], dict[str, Any]]] = {}
+
+
+def register_kind(table: str, expand: Callable[[Mapping[str, Any], Path | None], dict[str, Any]]) -> None:
+    """Register a kind of model file: data with the top-level ``table`` are read through ``expand``.
+
+    Parameters
+    ----------
+    table : str
+        The top-level table that marks the kind (``"beam"``, ``"modal"``).
+    expand : callable
+        ``expand(data, folder) -> dict`` in this module's schema (``folder``: where the file is, for
+        the files it names; None for a dict).
+    """
+    _KINDS[table] = expand
+
+
+def expand_kind(data: Any, folder: Path | None) -> Any:
+    """``data`` in this module's schema: a registered kind expanded, anything else unchanged.
+
+    Parameters
+    ----------
+    data : mapping
+        A model file's data.
+    folder : Path or None
+        The file's folder.
+    """
+    if not isinstance(data, Mapping):
+        return data
+    kinds = [k for k in _KINDS if k in data]
+    if not kinds:
+        return data
+    if len(kinds) > 1 or "matrices" in data:
+        both = sorted({*kinds, *(["matrices"] if "matrices" in data else [])})
+        raise InputError(f"a model file has one of `matrices`, {', '.join(f'`[{k}]`' for k in _KINDS)}; "
+                         f"this one has {both}")
+    return _KINDS[kinds[0]](data, folder)
 
 
 def located(exc: InputError, source: str, given: Mapping[str, str] | None = None) -> InputError:
@@ -189,6 +245,7 @@ def parse_dict(data: Any, prefix: str = "") -> tuple[dict[str, Any], dict[str, s
     given : dict
         Canonical matrix name -> the name the data used (an alias or the name itself).
     """
+    data = expand_kind(data, None)
     if not isinstance(data, Mapping):
         raise InputError(f"a model must be a table/dict of fields; got {type(data).__name__}")
     for key in data:
@@ -286,7 +343,7 @@ def read(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, str]]:
                          f"matrices and may be at most {MAX_FILE_BYTES} bytes")
     try:
         data = _read_toml(p) if suffix == ".toml" else _read_npz(p)
-        return parse_dict(data)
+        return parse_dict(expand_kind(data, p.parent))
     except InputError as exc:
         raise located(exc, str(p)) from None
 

@@ -15,7 +15,19 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["lag_basis", "linear_fit", "optimise_roots", "entry_errors"]
+__all__ = ["lag_basis", "linear_fit", "optimise_roots", "entry_errors", "entry_scale", "NOISE_FLOOR"]
+
+#: Entries whose peak is below this fraction of the largest entry's are rounding noise (an entry that
+#: is zero in exact arithmetic): they are scaled by the floor, not up to unit peak, so their noise
+#: does not outweigh every real entry.
+NOISE_FLOOR = 1e-10
+
+
+def entry_scale(peak: np.ndarray) -> np.ndarray:
+    """The scale of each entry for the fits: its peak magnitude, at least :data:`NOISE_FLOOR` times the largest."""
+    top = float(np.max(peak)) if peak.size else 0.0
+    floor = NOISE_FLOOR * top if top > 0 else 1.0
+    return np.maximum(peak, floor)
 
 
 def lag_basis(k: np.ndarray, terms: Sequence[int], betas: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -50,13 +62,13 @@ def optimise_roots(k: np.ndarray, y: np.ndarray, n: int, terms: Sequence[int],
                    w: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Lag coefficients ``beta`` (n, ascending) and the linear coefficients (P, N) of the best fit.
 
-    The columns of ``y`` are scaled to unit peak magnitude for the search (every entry
+    The columns of ``y`` are scaled to unit peak magnitude for the search (every entry above
+    the rounding-noise floor of :func:`entry_scale`
     weighs the same, whatever its size); the returned coefficients fit the unscaled data.
     """
     from scipy.optimize import least_squares
 
-    peak = np.abs(y).max(axis=0)
-    scale = np.where(peak > 0, peak, 1.0)
+    scale = entry_scale(np.abs(y).max(axis=0))
     ys = y / scale
     kp = k[k > 0]
     bounds = (np.log(kp.min() * 1e-2), np.log(kp.max() * 1e2))

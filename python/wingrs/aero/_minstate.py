@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from ._fit import lag_basis
+from ._fit import entry_scale, lag_basis
 
 __all__ = ["fit_minimum_state"]
 
@@ -97,8 +97,7 @@ def fit_minimum_state(k: np.ndarray, q: np.ndarray, betas: np.ndarray, terms: Se
     from scipy.optimize import least_squares
 
     del poly  # the alternation recomputes the polynomial terms
-    peak = np.abs(q).max(axis=0)
-    inv = np.where(peak > 0, 1.0 / np.where(peak > 0, peak, 1.0), 1.0)
+    inv = 1.0 / entry_scale(np.abs(q).max(axis=0))
     wk = np.ones(k.size) if w is None else w
     wt = wk[:, None, None] * inv[None, :, :]
     D0, E0 = _start(full)

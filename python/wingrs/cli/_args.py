@@ -111,8 +111,6 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
 
 def load_model(args: argparse.Namespace) -> Any:
     """The wing the flags name: ``wingrs.thesis.wing()`` or ``WingModel.from_file(--model)``."""
-    from ..model import WingModel
-
     if args.thesis:
         from ..thesis import wing
 
@@ -124,7 +122,13 @@ def load_model(args: argparse.Namespace) -> Any:
         raise UsageError(f"--model: not a file: {args.model}")
     if not os.access(path, os.R_OK):
         raise UsageError(f"--model: cannot read {args.model}")
-    return WingModel.from_file(path)
+    from ..loader import load_model as load_any
+
+    loaded = load_any(path)  # matrices, [beam] or [modal]
+    if loaded.wing is None:
+        raise UsageError(f"--model: {args.model} is a modal model without a wing model (give `density` in its meta "
+                         "for the RFA fit)")
+    return loaded.wing
 
 
 def check_output(text: str | None, flag: str, suffixes: tuple[str, ...]) -> Path | None:

@@ -1,7 +1,8 @@
 """``wingrs init``: write a commented model-file template that a user edits.
 
-Holds: the template text and the subcommand. May import: ``wingrs.models``, ``wingrs.modelfile``,
-``wingrs.model``, ``wingrs.errors`` (lazily).
+Holds: the template text and the subcommand (``--beam``: a spanwise beam wing, ``--modal``: a modal
+model with a force table; :mod:`wingrs.cli.templates`). May import: ``wingrs.models``,
+``wingrs.modelfile``, ``wingrs.model``, ``wingrs.loader``, ``wingrs.errors`` (lazily).
 """
 
 from __future__ import annotations
@@ -45,6 +46,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("init", help="write a commented wing-model template (TOML)")
     p.add_argument("path", metavar="FILE", help="the file to write (must end in .toml)")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")
+    kind = p.add_mutually_exclusive_group()
+    kind.add_argument("--beam", action="store_true",
+                      help="a beam wing from spanwise properties (the Goland wing) instead of matrices")
+    kind.add_argument("--modal", action="store_true",
+                      help="a modal model with a table of generalised aerodynamic forces (FILE and FILE's "
+                           "<stem>.gaf.csv)")
     p.set_defaults(func=run)
 
 
@@ -63,22 +70,37 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ..errors import InputError
-    from ..model import WingModel
+    from ..loader import load_model
 
     path = Path(args.path)
     if path.suffix.lower() != ".toml":
         raise InputError(f"{path}: `wingrs init` writes a TOML model file; the name must end in .toml")
     if path.is_dir():
         raise InputError(f"{path}: is a directory")
-    if path.exists() and not args.force:
-        raise InputError(f"{path}: exists; use --force to overwrite it")
     if not path.parent.is_dir():
         raise InputError(f"{path}: the directory {path.parent} does not exist")
+    table = path.with_name(path.stem + ".gaf.csv") if getattr(args, "modal", False) else None
+    for target in (path, table):
+        if target is not None and target.exists() and not args.force:
+            raise InputError(f"{target}: exists; use --force to overwrite it")
     try:
-        path.write_text(template(), encoding="utf-8")
+        if getattr(args, "beam", False):
+            from .templates import beam_template
+
+            path.write_text(beam_template(), encoding="utf-8")
+        elif table is not None:
+            from .templates import modal_template
+
+            text, _ = modal_template(path)
+            path.write_text(text, encoding="utf-8")
+        else:
+            path.write_text(template(), encoding="utf-8")
     except OSError as exc:
         raise InputError(f"{path}: cannot be written ({exc.strerror or exc})") from None
-    model = WingModel.from_file(path)
-    print(f"wrote {path}: a {model.size}-DOF template ({model.notes.split(',')[0]}); "
-          f"edit it, then run: wingrs analyze --model {path}")
+    loaded = load_model(path)
+    model = loaded.wing
+    assert model is not None
+    also = f" and {table}" if table is not None else ""
+    what = {"beam": "a beam-wing", "modal": "a modal-model", "matrices": "a"}[loaded.kind]
+    print(f"wrote {path}{also}: {what} {model.size}-DOF template; edit it, then run: wingrs analyze --model {path}")
     return 0

@@ -2,7 +2,8 @@
 
 Holds: the subcommand's arguments and their checks (before any long work: exit 2 with one
 line for a bad ``--runs``, ``--format``, output path or model). ``--model thesis`` is the
-thesis wing; a file needs ``WingModel.from_file``; a model's gust input (the ``[gust]`` table) becomes
+thesis wing; a file is read by :func:`wingrs.loader.load_model` (matrices, ``[beam]`` or ``[modal]``); a
+model's gust input (the ``[gust]`` table) becomes
 the report's turbulence comparison. May import: ``wingrs.report`` and
 ``wingrs.model`` (lazily) and ``wingrs.cli._common``.
 """
@@ -39,10 +40,12 @@ def _load(spec: str) -> object:
     path = Path(spec)
     if not path.is_file():
         raise InputError(f"--model {spec!r}: no such file")
-    loader = getattr(WingModel, "from_file", None)
-    if loader is None:
-        raise InputError(f"--model {spec!r}: reading model files needs WingModel.from_file, not in this build")
-    return loader(path)
+    from ..loader import load_model  # matrices, [beam] or [modal]: the loader of every subcommand
+
+    loaded = load_model(path)
+    if not isinstance(loaded.wing, WingModel):
+        raise InputError(f"--model {spec!r}: a modal model without a wing model (give `density` for the RFA fit)")
+    return loaded.wing
 
 
 def run(args: argparse.Namespace) -> int:

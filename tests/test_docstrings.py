@@ -14,7 +14,10 @@ MODULES = ["wingrs", "wingrs.design", "wingrs.analysis", "wingrs.metrics", "wing
            "wingrs.modelmeta",
            "wingrs.models", "wingrs.lags", "wingrs.modelforms", "wingrs.aero", "wingrs.aero.functions",
            "wingrs.aero.rfa", "wingrs.aero.frequency", "wingrs.aero.pk", "wingrs.aero.gust", "wingrs.models.gust",
-           "wingrs.models.section"]
+           "wingrs.models.section", "wingrs.surfaces", "wingrs.loader", "wingrs.aero.atmosphere",
+           "wingrs.aero.flutter", "wingrs.aero.summary", "wingrs.aero.margin", "wingrs.aero.flutter_sets",
+           "wingrs.models.beam", "wingrs.models.goland", "wingrs.models.strip", "wingrs.modal", "wingrs.modal.table",
+           "wingrs.modal.model", "wingrs.modal.fit", "wingrs.modal.files", "wingrs.modal.op4"]
 
 
 def _public():

@@ -11,7 +11,8 @@ import pytest
 
 @pytest.mark.parametrize("name", ["wingrs.model", "wingrs.poly", "wingrs.lti", "wingrs.simulate.engine",
                                   "wingrs.models.section", "wingrs.models.nlevp", "wingrs.aero.functions",
-                                  "wingrs.aero.rfa", "wingrs.aero.pk", "wingrs.aero.gust", "wingrs.verdict"])
+                                  "wingrs.aero.rfa", "wingrs.aero.pk", "wingrs.aero.gust", "wingrs.verdict",
+                                  "wingrs.aero.atmosphere", "wingrs.models.goland"])
 def test_docstring_examples(name):
     mod = importlib.import_module(name)
     with np.printoptions(legacy=False):

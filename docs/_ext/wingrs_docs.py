@@ -57,8 +57,13 @@ def errata_markdown() -> str:
 #: Public modules of the API reference, with a line each.
 API_MODULES = [
     ("wingrs", "Models, linear systems, closed loops, the engine and its results, sweeps, errors."),
-    ("wingrs.models", "Standard models with published answers: typical sections, the NLEVP wing."),
-    ("wingrs.aero", "Unsteady aerodynamics (Theodorsen, rational-function fits, p-k and k methods) and gusts."),
+    ("wingrs.models", "Standard models with published answers: typical sections, the NLEVP wing, beam wings and "
+                      "the Goland wing."),
+    ("wingrs.modal", "Modal models with tabulated generalised aerodynamic forces: tables, files (npz, CSV, OP4), "
+                     "RFA fits."),
+    ("wingrs.loader", "Every kind of model file (matrices, beam, modal table) through one loader."),
+    ("wingrs.aero", "Unsteady aerodynamics (Theodorsen, rational-function fits, p-k and k methods, p-k over "
+                    "flight conditions, the flutter margin, the standard atmosphere) and gusts."),
     ("wingrs.design", "Least effort, the notch compensator and its circuit, the Nyquist array, LQG."),
     ("wingrs.analysis", "Closed-loop flutter and modal analysis."),
     ("wingrs.sweep", "Monte Carlo sweeps of designs x speeds on local cores or Dask."),

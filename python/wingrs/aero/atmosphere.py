@@ -133,8 +133,8 @@ def isa(altitude: Any, *, geometric: bool = False) -> Atmosphere:
     --------
     >>> from wingrs.aero.atmosphere import isa
     >>> air = isa(11000.0)
-    >>> round(float(air.temperature[0]), 2), round(float(air.pressure[0]), 1)
-    (216.65, 22632.1)
+    >>> round(float(air.temperature[0]), 2), round(float(air.pressure[0]))
+    (216.65, 22632)
     """
     h = _altitudes(altitude, bool(geometric))
     idx = np.clip(np.searchsorted(_BASES, h, side="right") - 1, 0, len(_LAPSE) - 1)

@@ -339,7 +339,10 @@ def _read_npz(p: Path) -> tuple[ModalModel, dict[str, Any]]:
     unknown = set(meta) - {"reference_length", "interpolation", *_META, *FIT_FIELDS}
     if unknown:
         raise InputError(f"unknown field `meta.{sorted(unknown)[0]}`")
-    tab = GafTable(k, arrays["gaf"], machs, interpolation=str(table["interpolation"]))
+    try:
+        tab = GafTable(k, arrays["gaf"], machs, interpolation=str(table["interpolation"]))
+    except InputError as exc:
+        raise InputError(str(exc).replace("`Q`", "member `gaf`")) from None
     model = ModalModel(M, arrays["stiffness"], tab, damping=table["damping"],
                        reference_length=_ref(table["reference_length"]),
                        **{key: meta[key] for key in _META if key in meta})

@@ -182,7 +182,7 @@ class BeamWing(FlutterSystem):
 
     @property
     def dofs(self) -> list[str]:
-        """``bend1 ... bend<n_b>, tors1 ... tors<n_t>``."""
+        """Names of the coordinates: ``bend1``, ``bend2`` and on, then ``tors1``, ``tors2`` and on."""
         nb, nt = self.modes
         return [f"bend{i + 1}" for i in range(nb)] + [f"tors{j + 1}" for j in range(nt)]
 

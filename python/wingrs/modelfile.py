@@ -6,7 +6,8 @@ share. Model files are data, never code: TOML is parsed by ``tomllib`` (``tomli`
 Python 3.11), ``.npz`` archives are opened member by member with ``allow_pickle=False``
 after their declared sizes are checked, and nothing read is ever evaluated.
 
-May import: ``errors``, ``_validation``. (``model`` imports this module, not the reverse.)
+May import: ``errors``, ``_validation``, ``modeltoml``, ``surfaces``. (``model`` imports this module, not the
+reverse.)
 
 The schema (TOML shown; the dict and the ``.npz`` metadata use the same names)::
 
@@ -89,6 +90,7 @@ import numpy as np
 from ._validation import MAX_DOF, as_square_or_zero
 from .errors import InputError
 from .modeltoml import toml_float, toml_matrix, toml_str
+from .surfaces import surface_plain, surface_toml
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -497,7 +499,7 @@ def write(path: str | os.PathLike[str], data: Mapping[str, Any], *, header: str 
                 meta["gust"] = {k: v for k, v in data["gust"].items() if k != "force"}
                 members[_GUST_MEMBER] = np.asarray(data["gust"]["force"], dtype=float)
             if data.get("control_surfaces"):  # in the JSON metadata (floats written exactly)
-                meta["control_surfaces"] = [_plain(item) for item in data["control_surfaces"]]
+                meta["control_surfaces"] = [surface_plain(item) for item in data["control_surfaces"]]
             members["meta"] = np.array(json.dumps(meta))
             with open(p, "wb") as fh:
                 np.savez(fh, **members)
@@ -548,29 +550,8 @@ def to_toml(data: Mapping[str, Any], header: str = "") -> str:
     if data.get("gust") is not None:
         lines += _toml_gust(data["gust"])
     for item in data.get("control_surfaces") or ():
-        lines += _toml_surface(item)
+        lines += surface_toml(item)
     return "\n".join(lines) + "\n"
-
-
-def _plain(item: Mapping[str, Any]) -> dict[str, Any]:
-    """A control-surface table with its columns as lists of floats."""
-    return {k: (v if k in ("name", "unit") else
-                [np.asarray(x, dtype=float).tolist() for x in v] if k == "lags"
-                else np.asarray(v, dtype=float).tolist())
-            for k, v in item.items()}
-
-
-def _toml_surface(item: Mapping[str, Any]) -> list[str]:
-    """The ``[[control_surfaces]]`` table of one surface (columns: m entries, one per degree of freedom)."""
-    def vec(v: Any) -> str:
-        return "[" + ", ".join(toml_float(x) for x in np.asarray(v, dtype=float).ravel()) + "]"
-    lines = ["", "# control surface: force E(s, v) d = -(E0 s^2 + (E1 + v EB) s + (E2 + v^2 EC)"
-             " + sum_j v^2 lags[j] s / (s + beta_j v / b)) d", "[[control_surfaces]]",
-             f"name = {toml_str(str(item['name']))}", f"unit = {toml_str(str(item.get('unit', 'rad')))}"]
-    lines += [f"{k} = {vec(item[k])}" for k in ("E0", "E1", "EB", "E2", "EC") if k in item]
-    if item.get("lags"):
-        lines.append("lags = [" + ", ".join(vec(x) for x in item["lags"]) + "]")
-    return lines
 
 
 def _toml_gust(gust: Mapping[str, Any]) -> list[str]:

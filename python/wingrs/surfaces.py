@@ -25,7 +25,7 @@ are stored in full).
 
 Holds: :class:`ControlSurfaces`, :func:`as_control_surfaces` (the one validation site of a model's
 ``control_surfaces``) and :func:`surfaces_to_dicts` (the model-file form, ``[[control_surfaces]]``).
-May import: numpy, ``_validation``, ``errors``, ``lags``.
+May import: numpy, ``_validation``, ``errors``, ``lags``, ``modeltoml``.
 """
 
 from __future__ import annotations
@@ -39,8 +39,10 @@ import numpy as np
 from ._validation import as_real_array
 from .errors import InputError
 from .lags import AeroLag
+from .modeltoml import toml_float, toml_str
 
-__all__ = ["ControlSurfaces", "as_control_surfaces", "surfaces_to_dicts", "SURFACE_TERMS"]
+__all__ = ["ControlSurfaces", "as_control_surfaces", "surfaces_to_dicts", "surface_plain", "surface_toml",
+           "SURFACE_TERMS"]
 
 #: The terms of ``E(s, v)``, each ``m x c``.
 SURFACE_TERMS = ("E0", "E1", "EB", "E2", "EC")
@@ -249,3 +251,36 @@ def surfaces_to_dicts(cs: ControlSurfaces, plain: bool = False) -> list[dict[str
 def describe_terms() -> str:
     """The meaning of each term, for file comments."""
     return ", ".join(f"{t} ({_MEANING[t]})" for t in SURFACE_TERMS)
+
+
+def surface_plain(item: Mapping[str, Any]) -> dict[str, Any]:
+    """A control-surface table (the model-file form) with its columns as lists of floats (for JSON).
+
+    Parameters
+    ----------
+    item : mapping
+        One surface's table.
+    """
+    return {k: (v if k in ("name", "unit") else
+                [np.asarray(x, dtype=float).tolist() for x in v] if k == "lags"
+                else np.asarray(v, dtype=float).tolist())
+            for k, v in item.items()}
+
+
+def surface_toml(item: Mapping[str, Any]) -> list[str]:
+    """The TOML lines of one surface's ``[[control_surfaces]]`` table (columns of m entries, written exactly).
+
+    Parameters
+    ----------
+    item : mapping
+        One surface's table.
+    """
+    def vec(v: Any) -> str:
+        return "[" + ", ".join(toml_float(x) for x in np.asarray(v, dtype=float).ravel()) + "]"
+    lines = ["", "# control surface: force E(s, v) d = -(E0 s^2 + (E1 + v EB) s + (E2 + v^2 EC)"
+             " + sum_j v^2 lags[j] s / (s + beta_j v / b)) d", "[[control_surfaces]]",
+             f"name = {toml_str(str(item['name']))}", f"unit = {toml_str(str(item.get('unit', 'rad')))}"]
+    lines += [f"{k} = {vec(item[k])}" for k in ("E0", "E1", "EB", "E2", "EC") if k in item]
+    if item.get("lags"):
+        lines.append("lags = [" + ", ".join(vec(x) for x in item["lags"]) + "]")
+    return lines

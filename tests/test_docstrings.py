@@ -18,7 +18,11 @@ MODULES = ["wingrs", "wingrs.design", "wingrs.analysis", "wingrs.metrics", "wing
            "wingrs.models.section", "wingrs.loop", "wingrs.loop.describing", "wingrs.loop.program",
            "wingrs.loop.builder", "wingrs.loop.digital", "wingrs.loop.plant", "wingrs.loop.sensor",
            "wingrs.loop.elements", "wingrs.loop.connect", "wingrs.loop.parts", "wingrs.loop.fused",
-           "wingrs.loop.system"]
+           "wingrs.loop.system",
+           "wingrs.surfaces", "wingrs.loader", "wingrs.aero.atmosphere",
+           "wingrs.aero.flutter", "wingrs.aero.summary", "wingrs.aero.margin", "wingrs.aero.flutter_sets",
+           "wingrs.models.beam", "wingrs.models.goland", "wingrs.models.strip", "wingrs.modal", "wingrs.modal.table",
+           "wingrs.modal.model", "wingrs.modal.fit", "wingrs.modal.files", "wingrs.modal.op4"]
 
 
 def _public():

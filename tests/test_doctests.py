@@ -13,7 +13,8 @@ import pytest
                                   "wingrs.models.section", "wingrs.models.nlevp", "wingrs.aero.functions",
                                   "wingrs.aero.rfa", "wingrs.aero.pk", "wingrs.aero.gust", "wingrs.verdict",
                                   "wingrs.loop.system", "wingrs.loop.actuator", "wingrs.loop.sensor",
-                                  "wingrs.loop.digital"])
+                                  "wingrs.loop.digital",
+                                  "wingrs.aero.atmosphere", "wingrs.models.goland"])
 def test_docstring_examples(name):
     mod = importlib.import_module(name)
     with np.printoptions(legacy=False):

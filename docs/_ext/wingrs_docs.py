@@ -57,9 +57,14 @@ def errata_markdown() -> str:
 #: Public modules of the API reference, with a line each.
 API_MODULES = [
     ("wingrs", "Models, linear systems, closed loops, the engine and its results, sweeps, errors."),
-    ("wingrs.models", "Standard models with published answers: typical sections, the NLEVP wing."),
+    ("wingrs.models", "Standard models with published answers: typical sections, the NLEVP wing, beam wings and "
+                      "the Goland wing."),
+    ("wingrs.modal", "Modal models with tabulated generalised aerodynamic forces: tables, files (npz, CSV, OP4), "
+                     "RFA fits."),
+    ("wingrs.loader", "Every kind of model file (matrices, beam, modal table) through one loader."),
     ("wingrs.lags", "Aerodynamic lag terms of a wing model and the registry of the forms they are stated in."),
-    ("wingrs.aero", "Unsteady aerodynamics (Theodorsen, rational-function fits, p-k and k methods) and gusts."),
+    ("wingrs.aero", "Unsteady aerodynamics (Theodorsen, rational-function fits, p-k and k methods, p-k over "
+                    "flight conditions, the flutter margin, the standard atmosphere) and gusts."),
     ("wingrs.design", "The design contract; least effort, the notch compensator and its circuit, the Nyquist array, "
                       "LQG, static gains."),
     ("wingrs.design.registry", "The registry of design methods the command line, sweeps and reports read."),

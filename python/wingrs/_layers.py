@@ -39,16 +39,20 @@ LAYERS: tuple[Layer, ...] = (
     Layer("linear systems", ("poly", "lti"),
           "polynomial matrices; `TransferMatrix`, `StateSpace` (to python-control and scipy)"),
     Layer("model", ("model", "modelforms", "modelmeta", "modelfile", "modeltoml", "gustinput", "lags/", "stability",
-                    "verdict"),
+                    "verdict", "surfaces"),
           "`WingModel` and its metadata, its evaluations and model files (and the TOML text of their values); its "
           "aerodynamic lag terms and the registry of the forms they are stated in (`lags/`, one module per form); "
           "the gust input (`GustInput`, a model file's `[gust]` table); poles, flutter and divergence scans; the "
-          "stability vocabulary (`verdict`: stable / marginal / unstable, `AXIS_TOL`, `Mode`)"),
-    Layer("aerodynamics", ("aero/",),
-          "Theodorsen's function, rational-function fits, frequency-domain models, p-k and k methods, gust filters "
-          "and gust loads (`gust_loads`)"),
-    Layer("cases", ("models/",),
-          "standard models with published answers (typical sections, the NLEVP wing), each citing its source"),
+          "stability vocabulary (`verdict`: stable / marginal / unstable, `AXIS_TOL`, `Mode`); control-surface inputs "
+          "(`surfaces`: a deflection d enters `M(s, v) q = f + E(s, v) d`)"),
+    Layer("aerodynamics", ("aero/", "modal/"),
+          "Theodorsen's function, rational-function fits, frequency-domain models, p-k and k methods (over density, "
+          "Mach and velocity sets, the SOL 145-style summary, the flutter margin), the standard atmosphere, gust "
+          "filters and gust loads (`gust_loads`); modal models with tabulated forces Q(ik, Mach) (`modal/`: "
+          "tables, files, OP4, RFA fits)"),
+    Layer("cases", ("models/", "loader"),
+          "standard models with published answers (typical sections, the NLEVP wing, beam wings and the Goland "
+          "wing), each citing its source; `loader` reads every kind of model file (matrices, `[beam]`, `[modal]`)"),
     Layer("closed loops", ("closedloop", "loop/"),
           "controllers, the closed-loop state space and its steady-state disturbance suppression; aeroservoelastic "
           "loops (`loop/`: actuators, sensors, delays, sampled controllers, nonlinear elements; one fused system and "
@@ -74,8 +78,8 @@ LAYERS: tuple[Layer, ...] = (
           "`thesis/` (the reproduction; `_forked` computes a part in a forked process and brings back its "
           "warnings); each computes first, then writes"),
     Layer("commands", ("bench", "bench_peers", "bench_roofline", "_numba_kernels", "_jax_scan", "cli/", "__main__"),
-          "`wingrs bench` and its peers (numpy, numba, JAX, scipy, python-control) and its roofline; the command line, one module per "
-          "subcommand"),
+          "`wingrs bench` and its peers (numpy, numba, JAX, scipy, python-control) and its roofline; the command "
+          "line, one module per subcommand"),
 )
 
 #: Units not built yet -> (the layer they belong to, what they will own): the table shows them as planned,
@@ -83,11 +87,6 @@ LAYERS: tuple[Layer, ...] = (
 #: says so).
 PLANNED: dict[str, tuple[str, str]] = {
     "units": ("foundation", "a unit system a model states once; every label and default derives from it"),
-    "surfaces": ("model", "control-surface inputs of the model, `WingModel(control_surfaces=...)` and "
-                          "`[[control_surfaces]]`: a deflection d enters `M(s, v) q = f + E(s, v) d`"),
-    "modal/": ("aerodynamics", "modal models: generalised mass, damping and stiffness with tabulated forces "
-                               "Q(ik, Mach), their readers (npz, CSV, TOML, NASTRAN OP4), interpolation, the RFA "
-                               "fit to a `WingModel`"),
 }
 
 #: Layers inside a unit, lowest first: unit -> its parts (the next name of a module's path) per sub-layer.

@@ -37,6 +37,7 @@ __all__ = [
     "nested_matrix",
     "nested_array",
     "show",
+    "checked_file",
 ]
 
 #: Largest number of degrees of freedom m of a wing model. The determinant and adjugate of
@@ -333,3 +334,16 @@ def show(x: Any) -> str:
     """
     text = repr(x)
     return text if len(text) <= 60 else text[:57] + "..."
+def checked_file(path: Any, what: str, limit: int) -> int:
+    """The size of a readable regular file of at most ``limit`` bytes; else InputError naming it as ``what``."""
+    try:
+        if os.path.isdir(path):
+            raise InputError(f"{path}: is a directory, not {what}")
+        size = os.stat(path).st_size
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such {what}") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    if size > limit:
+        raise InputError(f"{path}: the file is {size} bytes; at most {limit} are read")
+    return int(size)

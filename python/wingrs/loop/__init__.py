@@ -11,8 +11,6 @@ cycles and the disturbance level at which a linear design first saturates.
 Modules (each may import only those before it): ``program``, ``builder``, ``elements``, ``delay``,
 ``actuator``, ``sensor``, ``digital``, ``connect``, ``plant``, ``parts``, ``fused``, ``system``,
 ``describing``.
-May import: numpy, scipy, ``wingrs._equality``, ``wingrs._validation``, ``wingrs.errors``,
-``wingrs.lti``, ``wingrs.model``, ``wingrs.closedloop``.
 """
 
 from __future__ import annotations

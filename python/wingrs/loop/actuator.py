@@ -11,8 +11,7 @@ The limits act on the actuator COMMAND, as a rate limiter then a saturation ahea
 dynamics (Simulink's Rate Limiter and Saturation blocks ahead of the actuator's transfer
 function), so the deflection, rate and acceleration that load the wing stay consistent.
 
-Holds: :class:`Actuator`. May import: numpy, ``wingrs._equality``, ``wingrs.errors``, ``wingrs.lti``,
-``wingrs.loop.elements``.
+Holds: :class:`Actuator`.
 """
 
 from __future__ import annotations

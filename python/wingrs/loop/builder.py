@@ -1,6 +1,6 @@
 """The builder of a loop's program: allocates registers, memory and records while ops are written.
 
-Holds: :class:`Builder`. May import: numpy, ``wingrs.errors``, ``wingrs.loop.program``.
+Holds: :class:`Builder`.
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ algebraic loop (a strongly connected set of outputs) by one linear solve of its 
 entry that is structurally zero (no feedthrough path) stays exactly zero. The system's outputs
 are sums of block outputs, block inputs and external inputs.
 
-Holds: :class:`Diagram`. May import: numpy, scipy, ``wingrs.errors``, ``wingrs.lti``.
+Holds: :class:`Diagram`.
 """
 
 from __future__ import annotations

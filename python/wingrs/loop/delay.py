@@ -1,8 +1,7 @@
 """A transport delay of a whole number of engine steps (DIRECT form: F has no path through it).
 
 Holds: :class:`TransportDelay` and :func:`whole_steps` (a time as a whole number of engine
-steps, refused naming both otherwise). May import: ``wingrs._equality``, ``wingrs.errors``,
-``wingrs.loop.program``, ``wingrs.loop.elements``.
+steps, refused naming both otherwise).
 """
 
 from __future__ import annotations

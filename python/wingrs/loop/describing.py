@@ -20,7 +20,6 @@ Describing functions (unit slope, symmetric):
 
 Holds: :class:`Relay`, :func:`describing_function` and the per-element functions,
 :class:`LimitCycle`, :func:`limit_cycles`, :func:`saturation_onset`.
-May import: numpy, scipy, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.loop.elements``.
 """
 
 from __future__ import annotations

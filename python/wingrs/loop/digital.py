@@ -15,8 +15,6 @@ measurements at the start of a sample step (before anything is updated in that s
 the commands and holds them until the next sample.
 
 Holds: :class:`Law`, :func:`as_law`, :class:`SampledController`.
-May import: numpy, scipy, ``wingrs._equality``, ``wingrs._validation``, ``wingrs.closedloop``,
-``wingrs.errors``, ``wingrs.lti``, ``wingrs.loop.elements``.
 """
 
 from __future__ import annotations

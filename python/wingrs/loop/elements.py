@@ -8,7 +8,6 @@ one class here with ``label``, ``form`` and ``emit``).
 
 Holds: :class:`Element` (the contract), :class:`Saturation`, :class:`RateLimit`,
 :class:`DeadZone`, :func:`Freeplay`, :class:`Backlash`, :class:`Quantizer`.
-May import: numpy, ``wingrs._equality``, ``wingrs.errors``, ``wingrs.loop.program``, ``wingrs.loop.builder``.
 """
 
 from __future__ import annotations

@@ -17,8 +17,7 @@ the step. The sampled controller may read its own commands through a direct feed
 plant (it samples before it updates: the converter semantics); any other algebraic loop through
 an element is refused, naming it.
 
-Holds: :class:`Link`, :func:`build`. May import: numpy, ``wingrs.errors``, ``wingrs.lti`` and the
-modules of ``wingrs.loop`` below it.
+Holds: :class:`Link`, :func:`build`.
 """
 
 from __future__ import annotations

@@ -15,9 +15,6 @@ actuator command (its own limits only), ``("p", i)`` the plant input (``f[i]`` o
 refused on control surfaces, whose deflection, rate and acceleration must stay consistent:
 limit them through the actuator) and ``("y", j)`` the measurement (its name or
 ``"measurements"``).
-
-May import: numpy, ``wingrs._equality``, ``wingrs._validation``, ``wingrs.closedloop``,
-``wingrs.errors``, ``wingrs.lti``, ``wingrs.model`` and the modules of ``wingrs.loop`` below it.
 """
 
 from __future__ import annotations

@@ -13,7 +13,6 @@ The sensors read ``q = C x + D u``, ``q' = C A x + C B u`` (when ``D = 0``) and
 ``q'' = C A^2 x + C A B u`` (when also ``C B = 0``, as for the second-order form of a wing).
 
 Holds: :class:`Surfaces`, :func:`as_surfaces`, :func:`surface_plant`, :func:`derivative_rows`.
-May import: numpy, ``wingrs._equality``, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.lti``.
 """
 
 from __future__ import annotations

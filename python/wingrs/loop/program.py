@@ -43,7 +43,7 @@ Records: per run and record, the first time it was active (``+inf`` if never) an
 of samples in which it was active.
 
 Holds: the op classes, :class:`ReadRow`, :class:`DiscreteBlock`, :class:`Program` and
-:data:`OP_CODES`. May import: numpy, ``wingrs._equality``, ``wingrs.errors``.
+:data:`OP_CODES`.
 """
 
 from __future__ import annotations

@@ -8,8 +8,7 @@ is the sensor's ``noise``), added before the filter, so it comes from each run's
 anti-alias filter is a Butterworth low-pass of unit DC gain, realised as a cascade of first- and
 second-order sections in F.
 
-Holds: :class:`Sensor`, :func:`butterworth`. May import: numpy, ``wingrs._equality``,
-``wingrs._validation``, ``wingrs.errors``, ``wingrs.lti``, ``wingrs.loop.elements``.
+Holds: :class:`Sensor`, :func:`butterworth`.
 """
 
 from __future__ import annotations

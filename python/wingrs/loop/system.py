@@ -1,8 +1,6 @@
 """The loop value: the fused continuous system F, its per-step program and what they were built from.
 
 Holds: :class:`LoopSystem` and :func:`assemble`.
-May import: numpy, ``wingrs._equality``, ``wingrs._validation``, ``wingrs.errors``, ``wingrs.lti`` and
-the modules of ``wingrs.loop`` below it.
 """
 
 from __future__ import annotations

@@ -1,9 +1,6 @@
 """What drives the runs of a batch, checked: steps, input arrays (used in place),
 initial states and noise, and :func:`engine_spec`, which turns them with the grid
 and the system into the one value that crosses into the engine.
-
-May import: numpy, ``wingrs._core``, ``wingrs.errors``, ``wingrs._validation``,
-``wingrs.lti``, ``wingrs.simulate.{signals, _spec}``.
 """
 
 from __future__ import annotations

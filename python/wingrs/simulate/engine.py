@@ -5,9 +5,6 @@ Holds :func:`simulate`, :func:`simulate_summary`, :func:`step_map`,
 :func:`engine_info`, and the policy around a batch: before it, the stability
 record and the ``unstable`` choice (warn, raise, allow); after it, a warning
 for flagged runs. Arguments are checked in :mod:`wingrs.simulate._spec`.
-
-May import: numpy, ``wingrs._core``, ``wingrs.errors``, ``wingrs._validation``,
-``wingrs.lti``, ``wingrs.simulate.{signals, _spec, _drive, results}``.
 """
 
 from __future__ import annotations

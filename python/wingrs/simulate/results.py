@@ -5,8 +5,6 @@ Holds :class:`RunStatus` (why a run stopped), :class:`Mode` and :class:`Stabilit
 (trajectories, shaped and squeezed like ``control.TimeResponseData``, with
 ``.plot()`` and ``.to_pandas()``) and :class:`SummaryResult` (per-run summaries).
 python-control is imported only when a result is converted or plotted.
-
-May import: numpy, scipy (lazily), python-control (lazily), ``wingrs.errors``.
 """
 
 from __future__ import annotations

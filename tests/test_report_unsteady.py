@@ -83,7 +83,7 @@ def test_unstable_loop_has_no_stationary_response_and_says_so(report):
     html = report.report_path.read_text()
     data = json.loads((report.out_dir / "report.json").read_text())["unsteady"]["gust"]
     unstable = [r for r in data if not r["stable"]]
-    assert all(all(np.isnan(x) for x in r["rms"].values()) for r in unstable)
+    assert all(all(x is None for x in r["rms"].values()) for r in unstable)  # no number: null in strict JSON
     if unstable:
         assert "not asymptotically stable (unstable or marginal): no stationary response" in html
 
